@@ -1,0 +1,290 @@
+"""The only module that talks to SUMO: start it, insert the cars, push the Host, read the scene.
+
+Conversions between SUMO and cosim live here and nowhere else:
+- SUMO reports and takes a vehicle's FRONT BUMPER centre; cosim uses the body centre.
+- SUMO's angle is in degrees clockwise from north; cosim's yaw is radians counter-clockwise
+  from +x: yaw_rad = radians(90 - angle_deg).
+- SUMO's lane position is the front bumper's distance along the lane (in the lane's nominal
+  length); the Road maps (lane, position, lateral offset) to (s, d).
+
+SUMO is started with the options the measured facts call for: collisions are detected and only
+warned about (`warn`, never `teleport`), the minimum gap does not count as contact
+(mingap-factor 0), nobody teleports (time-to-teleport -1), and the sublane model is on so that
+lateral wandering (lcSigma) and lateral gaps to a Host that straddles a lane are modelled.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import libsumo
+import numpy as np
+
+from cosim.damage import ContactTracker
+from cosim.road import Road
+from cosim.state import Snapshot, VehicleState
+from cosim.traffic import AgentPlacement, vehicle_size, vtypes_xml
+
+HOST_ID = "host"
+
+
+class SimulationError(RuntimeError):
+    """SUMO refused or failed; str() is SUMO's one-line reason."""
+
+
+def yaw_from_sumo_angle(angle_deg: float) -> float:
+    """SUMO angle (deg, clockwise from north) -> yaw (rad, counter-clockwise from +x)."""
+    return math.remainder(math.radians(90.0 - angle_deg), math.tau)
+
+
+def sumo_angle_from_yaw(yaw_rad: float) -> float:
+    """yaw (rad, counter-clockwise from +x) -> SUMO angle (deg, clockwise from north, [0, 360))."""
+    return (90.0 - math.degrees(yaw_rad)) % 360.0
+
+
+def centre_from_front(x: float, y: float, yaw: float, length: float) -> tuple[float, float]:
+    """Body centre of a car whose front bumper centre is (x, y)."""
+    return x - 0.5 * length * math.cos(yaw), y - 0.5 * length * math.sin(yaw)
+
+
+def front_from_centre(x: float, y: float, yaw: float, length: float) -> tuple[float, float]:
+    """Front bumper centre of a car whose body centre is (x, y)."""
+    return x + 0.5 * length * math.cos(yaw), y + 0.5 * length * math.sin(yaw)
+
+
+@dataclass(frozen=True)
+class HostPose:
+    """What the Host's own dynamics say, pushed to SUMO each step (centre frame)."""
+
+    x_m: float
+    y_m: float
+    yaw_rad: float
+    speed_mps: float
+
+
+@dataclass(frozen=True)
+class HostSpec:
+    length_m: float
+    width_m: float
+    s_m: float  # start, centre along the road
+    lane_index: int
+
+
+class Bridge:
+    """A SUMO session (context manager). `start()` inserts everyone; `step()` advances it."""
+
+    def __init__(
+        self,
+        net_path: str | Path,
+        road: Road,
+        *,
+        step_s: float,
+        seed: int,
+        agents: list[AgentPlacement],
+        profiles: dict[str, dict[str, str]],
+        host: HostSpec | None,
+        horizon_s: float,
+        lateral_resolution_m: float = 0.8,
+        log_path: str | Path | None = None,
+    ) -> None:
+        self.net_path = Path(net_path)
+        self.road = road
+        self.step_s = step_s
+        self.seed = seed
+        self.agents = agents
+        self.profiles = profiles
+        self.host = host
+        self.horizon_s = horizon_s
+        self.lateral_resolution_m = lateral_resolution_m
+        self.log_path = log_path
+        self._tmp: Path | None = None
+        self._open = False
+        self._sizes: dict[str, tuple[float, float]] = {}
+        self._tracker = ContactTracker(step_s)
+        self._step = 0
+        self._host_s = host.s_m if host else 0.0
+        self._host_pose: HostPose | None = None
+        self._respawn: dict[str, AgentPlacement] = {}
+
+    # ------------------------------------------------------------------ lifecycle
+    def __enter__(self) -> Bridge:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def close(self) -> None:
+        if self._open:
+            self._open = False
+            # A fatal SUMO error may have closed it already: nothing left to release then.
+            with contextlib.suppress(Exception):
+                libsumo.close()
+        if self._tmp is not None:
+            shutil.rmtree(self._tmp, ignore_errors=True)
+            self._tmp = None
+
+    def start(self, host_pose: HostPose | None = None) -> Snapshot:
+        """Start SUMO, insert every car, and return the first Snapshot (t = one step)."""
+        self._tmp = Path(tempfile.mkdtemp(prefix="cosim-"))
+        vtypes = self._tmp / "vtypes.add.xml"
+        host_attrs = {}
+        if self.host is not None:
+            host_attrs = {
+                "length": f"{self.host.length_m}",
+                "width": f"{self.host.width_m}",
+                "maxSpeed": "60",  # the Host's own dynamics bound its speed, not SUMO
+                "color": "1,1,1",
+            }
+        vtypes.write_text(vtypes_xml(self.profiles, host_attrs))
+        args = [
+            "sumo", "-n", str(self.net_path), "--additional-files", str(vtypes),
+            "--step-length", f"{self.step_s:.9g}", "--seed", str(self.seed),
+            "--collision.action", "warn", "--collision.mingap-factor", "0",
+            "--collision.check-junctions", "true", "--time-to-teleport", "-1",
+            "--no-step-log", "true", "--no-warnings", "true",
+            "--error-log", str(self.log_path or self._tmp / "sumo.log"),
+        ]  # fmt: skip
+        if self.lateral_resolution_m > 0:
+            args += ["--lateral-resolution", f"{self.lateral_resolution_m:g}"]
+        try:
+            libsumo.start(args)
+        except Exception as error:
+            raise SimulationError(f"SUMO did not start: {_reason(error)}") from None
+        self._open = True
+        try:
+            self._insert(host_pose)
+            return self.step(host_pose)
+        except libsumo.TraCIException as error:
+            raise SimulationError(_reason(error)) from None
+
+    def _route_from(self, edge: str) -> str:
+        """A route id that starts at `edge` and runs for the whole horizon (loops repeated)."""
+        route_id = f"from_{edge}"
+        if route_id in self._routes:
+            return route_id
+        edges = list(self.road.edges)
+        k = edges.index(edge)
+        if self.road.closed:
+            laps = int(math.ceil(self.horizon_s * 40.0 / self.road.length_m)) + 2  # 40 m/s bound
+            seq = edges[k:] + edges[:k]
+            libsumo.route.add(route_id, seq * laps)
+        else:
+            libsumo.route.add(route_id, edges[k:])
+        self._routes.add(route_id)
+        return route_id
+
+    def _insert(self, host_pose: HostPose | None) -> None:
+        self._routes: set[str] = set()
+        for agent in self.agents:
+            self._add_agent(agent)
+        if self.host is not None:
+            length = self.host.length_m
+            edge, pos = self.road.sumo_position(self.host.s_m + length / 2)
+            libsumo.vehicle.add(
+                HOST_ID, self._route_from(edge), typeID="host", departPos=f"{pos:.3f}",
+                departLane=str(self.host.lane_index), departSpeed="0",
+            )  # fmt: skip
+            libsumo.vehicle.setSpeedMode(HOST_ID, 0)  # SUMO must not brake or cap the Host
+            libsumo.vehicle.setLaneChangeMode(HOST_ID, 0)
+            self._sizes[HOST_ID] = (self.host.length_m, self.host.width_m)
+
+    def _add_agent(self, agent: AgentPlacement) -> None:
+        length, width = vehicle_size(self.profiles[agent.profile])
+        edge, pos = self.road.sumo_position(agent.s_m + length / 2)
+        lanes = len(self.road.lanes_at(agent.s_m)[0])
+        libsumo.vehicle.add(
+            agent.id, self._route_from(edge), typeID=agent.profile, departPos=f"{pos:.3f}",
+            departLane=str(min(agent.lane_index, lanes - 1)), departSpeed="desired",
+        )  # fmt: skip
+        self._sizes[agent.id] = (length, width)
+        self._respawn[agent.id] = agent
+
+    # ------------------------------------------------------------------ stepping
+    def step(self, host_pose: HostPose | None) -> Snapshot:
+        """Push the Host's pose, advance SUMO one step and read the scene."""
+        vehicle = libsumo.vehicle
+        try:
+            if host_pose is not None and self.host is not None:
+                fx, fy = front_from_centre(
+                    host_pose.x_m, host_pose.y_m, host_pose.yaw_rad, self.host.length_m
+                )
+                vehicle.setSpeed(HOST_ID, host_pose.speed_mps)  # what followers react to
+                vehicle.moveToXY(HOST_ID, "", -1, fx, fy, sumo_angle_from_yaw(host_pose.yaw_rad), 2)
+                self._host_pose = host_pose
+            libsumo.simulationStep()
+            self._step += 1
+            collisions = [(c.collider, c.victim) for c in libsumo.simulation.getCollisions()]
+            if not self.road.closed:
+                self._reinsert_arrived()
+            return self._snapshot(collisions)
+        except libsumo.TraCIException as error:
+            raise SimulationError(_reason(error)) from None
+
+    def _reinsert_arrived(self) -> None:
+        """On an open route, Agents that reached its end start again upstream."""
+        for vid in libsumo.simulation.getArrivedIDList():
+            if vid == HOST_ID or vid not in self._respawn:
+                continue
+            first = self.road.edges[0]
+            libsumo.vehicle.add(
+                vid, self._route_from(first), typeID=self._respawn[vid].profile,
+                departPos="base", departLane="best", departSpeed="desired",
+            )  # fmt: skip
+
+    def _snapshot(self, collisions: list[tuple[str, str]]) -> Snapshot:
+        vehicle = libsumo.vehicle
+        road = self.road
+        agents: list[VehicleState] = []
+        host: VehicleState | None = None
+        for vid in vehicle.getIDList():
+            length, width = self._sizes[vid]
+            if vid == HOST_ID and self._host_pose is not None:
+                pose = self._host_pose
+                x, y, yaw, speed = pose.x_m, pose.y_m, pose.yaw_rad, pose.speed_mps
+                s, d = road.project_one(x, y, self._host_s)
+                self._host_s = s
+                host = VehicleState(
+                    vid, x, y, yaw, speed, length, width,
+                    vehicle.getRoadID(vid), vehicle.getLaneIndex(vid), s, d,
+                )  # fmt: skip
+                continue
+            fx, fy = vehicle.getPosition(vid)
+            yaw = yaw_from_sumo_angle(vehicle.getAngle(vid))
+            x, y = centre_from_front(fx, fy, yaw, length)
+            s, d = road.sumo_to_sd(
+                vehicle.getLaneID(vid),
+                vehicle.getLanePosition(vid) - 0.5 * length,
+                vehicle.getLateralLanePosition(vid),
+            )
+            state = VehicleState(
+                vid, x, y, yaw, vehicle.getSpeed(vid), length, width,
+                vehicle.getRoadID(vid), vehicle.getLaneIndex(vid), s, d,
+            )  # fmt: skip
+            if vid == HOST_ID:
+                host = state
+            else:
+                agents.append(state)
+        cars = agents if host is None else [host, *agents]
+        boxes = np.array([(c.x_m, c.y_m, c.yaw_rad, c.length_m, c.width_m) for c in cars])
+        speeds = np.array([c.speed_mps for c in cars])
+        t_s = self._step * self.step_s
+        contacts = (
+            self._tracker.update(t_s, [c.id for c in cars], boxes, speeds, collisions)
+            if len(cars) > 1
+            else []
+        )
+        return Snapshot(t_s, self._step, host, tuple(agents), tuple(contacts))
+
+    def bare_step(self) -> None:
+        """One SUMO step and nothing else: the physical floor the benchmarks compare with."""
+        libsumo.simulationStep()
+
+
+def _reason(error: BaseException) -> str:
+    text = str(error).strip().splitlines()
+    return text[0] if text else type(error).__name__

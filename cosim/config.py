@@ -1,0 +1,131 @@
+"""The run configuration: every key, its default, unit and reason, in one tree of dataclasses.
+
+Experiment YAML files hold only what differs from these defaults. `load_run_config` reads a file,
+applies `--set key.path=value` overrides, and builds a frozen `RunConfig`; any error is a one-line
+`ConfigError` naming the key path (see cosim.configio).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+from cosim.configio import (
+    ConfigError,
+    build,
+    load_yaml,
+    param,
+    parse_override,
+    reference_markdown,
+    set_path,
+    to_dict,
+)
+from cosim.controller.autopilot import AutopilotParams
+from cosim.vehicle import CarParams
+
+DEFAULT_MIX = {"normal": 0.5, "aggressive": 0.2, "slow": 0.1, "zigzag": 0.2}
+
+
+@dataclass(frozen=True)
+class AgentsConfig:
+    count: int = param(20, "background cars SUMO drives (the paper: 20)", min=0)
+    behaviours: dict[str, float] = param(
+        DEFAULT_MIX, "share of each behaviour profile among the Agents (normalised to 1)"
+    )
+    profiles: dict[str, dict[str, Any]] = param(
+        {}, "extra or replacing profiles: name -> SUMO vType attributes (see behaviours.yaml)"
+    )
+    min_gap_m: float = param(
+        12.0, "m, bumper-to-bumper gap between Agents in one lane at the start", min=0.5
+    )
+    clear_behind_m: float = param(
+        40.0, "m, no Agent starts this close behind the Host: it starts slower", min=0
+    )
+    clear_ahead_m: float = param(40.0, "m, no Agent starts this close ahead of the Host", min=0)
+
+
+@dataclass(frozen=True)
+class HostConfig:
+    max_speed_kmh: float = param(74.0, "km/h, the Host's speed cap (the paper: 74)", min=1)
+    start_s_m: float = param(0.0, "m along the route where the Host's centre starts", min=0)
+    start_lane: int = param(-1, "SUMO lane index to start in (0 = rightmost); -1 = middle lane")
+    start_speed_kmh: float = param(40.0, "km/h at the start", min=0)
+    car: CarParams = param(CarParams(), "the Host's car model (cosim.vehicle)")
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    kind: Literal["autopilot", "a1a8", "deepdriving"] = param(
+        "autopilot", "who drives the Host: ground-truth autopilot, the paper's A1-A8, DeepDriving"
+    )
+    autopilot: AutopilotParams = param(AutopilotParams(), "the ground-truth driver")
+
+
+@dataclass(frozen=True)
+class SumoConfig:
+    lateral_resolution_m: float = param(
+        0.8,
+        "m, SUMO sublane width; > 0 enables the sublane model (lcSigma zigzag, lateral gaps)",
+        min=0,
+    )
+
+
+@dataclass(frozen=True)
+class OutputConfig:
+    trajectories: bool = param(False, "write trajectories.csv.gz (every car, every step)")
+    plot: bool = param(True, "write run.png: the Host's speed and lateral position along the lap")
+    video: bool = param(False, "write camera.mp4 (camera, bird's-eye view and indicator bars)")
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    network: str = param("test", "a shipped track name or a path to any SUMO .net.xml")
+    route: tuple[str, ...] = param(
+        (), "the Host's route as an edge list; empty = a closed loop found in the network"
+    )
+    laps: float = param(1.0, "laps of the loop (fractions allowed) before the run ends", min=0)
+    duration_s: float | None = param(
+        None, "s of simulated time; when set it ends the run instead of laps", min=0
+    )
+    step_s: float = param(
+        1 / 30, "s per SUMO step (TORCS image rate in the paper: 30 Hz)", min=1e-3
+    )
+    seed: int = param(0, "seeds SUMO, the agents' placement and every random choice", min=0)
+    agents: AgentsConfig = param(AgentsConfig(), "the background traffic")
+    host: HostConfig = param(HostConfig(), "the externally driven car")
+    controller: ControllerConfig = param(ControllerConfig(), "the Host's driver")
+    sumo: SumoConfig = param(SumoConfig(), "SUMO options beyond the fixed ones")
+    output: OutputConfig = param(OutputConfig(), "what a run writes besides metrics.json")
+
+
+def load_run_config(
+    path: str | Path | None, overrides: tuple[str, ...] | list[str] = ()
+) -> RunConfig:
+    """Read an experiment YAML (or none: all defaults), apply `a.b=value` overrides, build."""
+    data = load_yaml(path) if path is not None else {}
+    return config_from_dict(data, overrides)
+
+
+def config_from_dict(
+    data: dict[str, Any], overrides: tuple[str, ...] | list[str] = ()
+) -> RunConfig:
+    for text in overrides:
+        key, value = parse_override(text)
+        data = set_path(data, key, value)
+    return build(RunConfig, data)
+
+
+def reference() -> str:
+    """The Markdown reference of every run-config key."""
+    return reference_markdown(RunConfig, "Run configuration reference")
+
+
+__all__ = [
+    "ConfigError",
+    "RunConfig",
+    "load_run_config",
+    "config_from_dict",
+    "reference",
+    "to_dict",
+]

@@ -1,0 +1,186 @@
+"""One run: set up the scene from a RunConfig, drive the Host through the loop, write results.
+
+The step loop, decide-then-move (nothing sees a half-updated world):
+  1. observe   the Snapshot of the previous SUMO step (+ perception at its own rate, sensors)
+  2. decide    the driver turns the Observation into a HostCommand (state in, state out)
+  3. move      the Host's car model integrates the command over one step
+  4. step      the bridge pushes the Host's pose to SUMO and advances SUMO: a new Snapshot
+  5. record    metrics, contacts, trajectories, frames
+Everything that can be wrong with the input is checked before SUMO starts (`prepare`); a run's
+folder is written atomically, so a killed run leaves no half-written result.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from cosim import vehicle
+from cosim.bridge import Bridge, HostPose, HostSpec, SimulationError
+from cosim.config import RunConfig
+from cosim.controller.autopilot import Autopilot
+from cosim.controller.base import Observation
+from cosim.recording import Recorder, atomic_output
+from cosim.road import Road
+from cosim.state import HostCommand
+from cosim.tracks import resolve_network
+from cosim.traffic import assign_profiles, load_profiles, place_agents
+
+KMH_PER_MPS = 3.6  # km/h in one m/s
+LOST_MARGIN_M = 8.0  # the Host is lost once this far outside the carriageway
+MIN_MEAN_SPEED_MPS = 3.0  # a run longer than laps at this speed has stalled: stop it
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Everything a run needs, built and validated before SUMO starts."""
+
+    config: RunConfig
+    net_path: Path
+    road: Road
+    profiles: dict[str, dict[str, str]]
+    host: HostSpec
+    agents: list
+    horizon_s: float
+    target_distance_m: float  # the Host's distance along the route that ends the run
+
+
+def prepare(cfg: RunConfig) -> Scene:
+    """Resolve the network and route, the agents and the Host's start; raise on bad input."""
+    net_path = resolve_network(cfg.network)
+    road = Road.from_net(net_path, cfg.route)
+    profiles = load_profiles(cfg.agents.profiles)
+    names = assign_profiles(cfg.agents.count, cfg.agents.behaviours, profiles, cfg.seed)
+    start_s = float(road.wrap(cfg.host.start_s_m))
+    lanes = int(road.lane_count[int(road.index(start_s))])
+    lane = lanes // 2 if cfg.host.start_lane < 0 else cfg.host.start_lane
+    if not 0 <= lane < lanes:
+        from cosim.configio import ConfigError
+
+        raise ConfigError(f"host.start_lane: {lane} is not a lane here (0..{lanes - 1})")
+    car = cfg.host.car
+    host = HostSpec(car.length_m, car.width_m, start_s, lane)
+    agents = place_agents(
+        road,
+        names,
+        profiles,
+        host_s_m=start_s,
+        min_gap_m=cfg.agents.min_gap_m,
+        clear_behind_m=cfg.agents.clear_behind_m,
+        clear_ahead_m=cfg.agents.clear_ahead_m,
+        seed=cfg.seed,
+    )
+    if road.closed:
+        target = cfg.laps * road.length_m
+    else:
+        target = min(cfg.laps * road.length_m, road.length_m - start_s - car.length_m)
+    stall_s = target / MIN_MEAN_SPEED_MPS + 30.0
+    horizon = cfg.duration_s if cfg.duration_s is not None else stall_s
+    return Scene(cfg, net_path, road, profiles, host, agents, horizon, target)
+
+
+def make_driver(cfg: RunConfig):
+    kind = cfg.controller.kind
+    if kind == "autopilot":
+        return Autopilot(cfg.controller.autopilot, seed=cfg.seed)
+    raise NotImplementedError(f"controller.kind: {kind!r} is not available yet")
+
+
+def initial_car(scene: Scene) -> vehicle.CarState:
+    road, host, cfg = scene.road, scene.host, scene.config
+    offsets, _ = road.lanes_at(host.s_m)
+    x, y = road.point(host.s_m, float(offsets[host.lane_index]))
+    yaw = float(road.tangent_yaw(host.s_m))
+    return vehicle.initial_state(
+        cfg.host.car, float(x), float(y), yaw, cfg.host.start_speed_kmh / KMH_PER_MPS
+    )
+
+
+def _pose(car: vehicle.CarState) -> HostPose:
+    return HostPose(car.x_m, car.y_m, car.yaw_rad, car.ground_speed_mps)
+
+
+def simulate(scene: Scene, recorder: Recorder) -> dict:
+    """Drive the Host through the scene; returns the run's summary for metrics.json."""
+    cfg, road = scene.config, scene.road
+    car_params = cfg.host.car
+    max_speed = cfg.host.max_speed_kmh / KMH_PER_MPS
+    driver = make_driver(cfg)
+    car = initial_car(scene)
+    distance, end = 0.0, "timeout"
+    bridge = Bridge(
+        scene.net_path,
+        road,
+        step_s=cfg.step_s,
+        seed=cfg.seed,
+        agents=scene.agents,
+        profiles=scene.profiles,
+        host=scene.host,
+        horizon_s=scene.horizon_s,
+        lateral_resolution_m=cfg.sumo.lateral_resolution_m,
+        log_path=recorder.path("sumo.log"),
+    )
+    with bridge:
+        snap = bridge.start(_pose(car))
+        obs = Observation(snap.t_s, snap, road, car, car_params, max_speed)
+        state = driver.initial_state(obs)
+        recorder.record(snap, car, HostCommand())
+        while True:
+            # 1. observe
+            obs = Observation(snap.t_s, snap, road, car, car_params, max_speed)
+            # 2. decide
+            command, state = driver.decide(obs, state)
+            # 3. move
+            car = vehicle.step(car_params, car, command, cfg.step_s)
+            # 4. step SUMO
+            previous_s = snap.host.s_m
+            snap = bridge.step(_pose(car))
+            # 5. record
+            recorder.record(snap, car, command)
+            distance += float(road.ds_between(previous_s, snap.host.s_m))
+            host = snap.host
+            border = road.left_border_m[int(road.index(host.s_m))]
+            if abs(host.d_m) > border + LOST_MARGIN_M:
+                end = "left_road"
+                break
+            if cfg.duration_s is not None:
+                if snap.t_s >= cfg.duration_s:
+                    end = "duration"
+                    break
+            elif distance >= scene.target_distance_m:
+                end = "laps" if road.closed else "route_end"
+                break
+            if snap.t_s >= scene.horizon_s:
+                break
+    return {
+        "end_reason": end,
+        "host_distance_m": distance,
+        "laps": distance / road.length_m,
+        "lane_changes": getattr(state, "lane_changes", None),
+    }
+
+
+def run(cfg: RunConfig, out_dir: str | Path) -> dict:
+    """Run one experiment into out_dir (written atomically); returns metrics.json's content.
+
+    Bad input raises (ConfigError, RouteError, TrafficError) before anything is written; a SUMO
+    failure mid-run is reported as status "failed" with its reason.
+    """
+    scene = prepare(cfg)
+    wall0 = time.perf_counter()
+    with atomic_output(out_dir) as tmp:
+        recorder = Recorder(tmp, cfg, scene.road)
+        try:
+            summary = simulate(scene, recorder)
+            status, error = "ok", None
+        except SimulationError as err:
+            summary, status, error = {}, "failed", str(err)
+        wall = time.perf_counter() - wall0
+        metrics = recorder.finish(status, error, summary, wall, scene)
+    return metrics
+
+
+def finite(value: float) -> float | None:
+    return value if math.isfinite(value) else None

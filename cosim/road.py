@@ -1,0 +1,395 @@
+"""The Host's route as one carriageway: centreline, lanes, Frenet (s, d) and curvature.
+
+A `Road` is a polyline resampled at a uniform spacing `ds_m` along the carriageway centreline
+(the middle between the outer border of the rightmost lane and that of the leftmost lane), with
+per-sample lane layout read from the network: lane count, lane centre offsets and widths. Frames:
+s is arc length along the centreline from the route's start, d is the signed lateral offset,
+positive to the LEFT of the driving direction; lane index 0 is SUMO's rightmost lane. Everything
+here is numpy on precomputed arrays, so projections cost microseconds per call.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from cosim.routes import RouteError, find_loop, load_net, validate_route
+
+
+@dataclass(frozen=True, eq=False)
+class LaneRef:
+    """Where a SUMO lane lies on the Road: s = s0_m + lane_pos * scale, d = offset_m + lateral."""
+
+    s0_m: float
+    scale: float
+    offset_m: float
+
+
+@dataclass(frozen=True, eq=False)
+class Road:
+    xy: np.ndarray  # (N, 2) centreline samples, metres, network frame
+    ds_m: float  # uniform sample spacing along the centreline
+    closed: bool  # a loop: s wraps at length_m
+    length_m: float
+    yaw_rad: np.ndarray  # (N,) tangent heading, counter-clockwise from +x
+    curvature_per_m: np.ndarray  # (N,) signed, positive = bending left, smoothed over ~10 m
+    lane_count: np.ndarray  # (N,) int
+    lane_offsets_m: np.ndarray  # (N, max_lanes) lane centre d, index 0 = rightmost, NaN = absent
+    lane_widths_m: np.ndarray  # (N, max_lanes), NaN = absent
+    left_border_m: np.ndarray  # (N,) d of the carriageway's left edge (> 0)
+    right_border_m: np.ndarray  # (N,) d of the carriageway's right edge (< 0)
+    edges: tuple[str, ...] = ()  # the route's edge ids, in order
+    edge_s0_m: tuple[float, ...] = ()  # s at the start of each route edge
+    lanes: dict[str, LaneRef] | None = None  # SUMO lane id -> placement (incl. internal lanes)
+    name: str = ""
+
+    # ------------------------------------------------------------------ construction
+    @staticmethod
+    def from_centreline(
+        xy: np.ndarray,
+        *,
+        lane_widths_m: tuple[float, ...] = (4.0, 4.0, 4.0),
+        closed: bool = True,
+        ds_m: float = 1.0,
+        name: str = "",
+    ) -> Road:
+        """A road of constant lane layout along a centreline polyline (tests, synthetic scenes)."""
+        xy = np.asarray(xy, dtype=float)
+        widths = np.asarray(lane_widths_m, dtype=float)
+        total = widths.sum()
+        centres = -total / 2 + np.cumsum(widths) - widths / 2
+        n = len(xy)
+        road, _ = _assemble(
+            xy,
+            np.tile(centres, (n, 1)),
+            np.tile(widths, (n, 1)),
+            np.full(n, total / 2),
+            np.full(n, -total / 2),
+            closed=closed,
+            ds_m=ds_m,
+            name=name,
+        )
+        return road
+
+    @staticmethod
+    def from_net(net_path: str | Path, route: tuple[str, ...] = (), *, ds_m: float = 1.0) -> Road:
+        """The carriageway along `route` (or a closed loop found in the net) of a SUMO network."""
+        net = load_net(net_path)
+        if route:
+            closed = validate_route(net, tuple(route))
+        else:
+            route, closed = find_loop(net), True
+        sections = [_edge_cross_sections(net.getEdge(e).getLanes(), ds_m) for e in route]
+        max_lanes = max(sec[1].shape[1] for sec in sections)
+
+        def pad(a: np.ndarray) -> np.ndarray:
+            return np.pad(a, ((0, 0), (0, max_lanes - a.shape[1])), constant_values=np.nan)
+
+        starts = np.cumsum([0] + [len(sec[0]) for sec in sections[:-1]])
+        road, edge_s0 = _assemble(
+            np.concatenate([sec[0] for sec in sections]),
+            np.concatenate([pad(sec[1]) for sec in sections]),
+            np.concatenate([pad(sec[2]) for sec in sections]),
+            np.concatenate([sec[3] for sec in sections]),
+            np.concatenate([sec[4] for sec in sections]),
+            closed=closed,
+            ds_m=ds_m,
+            name=Path(net_path).stem,
+            marks=starts,
+        )
+        own_len = [sec[5] for sec in sections]
+        return _with_lane_refs(road, net, tuple(route), tuple(edge_s0), own_len)
+
+    # ------------------------------------------------------------------ queries
+    def wrap(self, s: np.ndarray | float) -> np.ndarray | float:
+        """s folded into [0, length) on a loop; clipped to [0, length] on an open route."""
+        if self.closed:
+            return np.mod(s, self.length_m)
+        return np.clip(s, 0.0, self.length_m)
+
+    def ds_between(self, s_from: np.ndarray | float, s_to: np.ndarray | float):
+        """Signed distance along the road from s_from to s_to (shortest way round on a loop)."""
+        delta = np.asarray(s_to) - np.asarray(s_from)
+        if self.closed:
+            half = self.length_m / 2
+            delta = np.mod(delta + half, self.length_m) - half
+        return delta
+
+    def index(self, s: np.ndarray | float) -> np.ndarray:
+        """Sample index at or below s."""
+        i = np.floor(np.asarray(self.wrap(s)) / self.ds_m).astype(np.int64)
+        return np.clip(i, 0, len(self.xy) - 1)
+
+    def point(self, s, d=0.0) -> np.ndarray:
+        """Network (x, y) of road coordinates (s, d), linearly interpolated; shape (..., 2)."""
+        s = np.asarray(self.wrap(s), dtype=float)
+        n = len(self.xy)
+        f = s / self.ds_m
+        i0 = np.clip(np.floor(f).astype(np.int64), 0, n - 1)
+        i1 = (i0 + 1) % n if self.closed else np.minimum(i0 + 1, n - 1)
+        t = (f - i0)[..., None]
+        base = self.xy[i0] * (1 - t) + self.xy[i1] * t
+        yaw = self.yaw_rad[i0]
+        normal = np.stack([-np.sin(yaw), np.cos(yaw)], axis=-1)
+        return base + normal * np.asarray(d, dtype=float)[..., None]
+
+    def tangent_yaw(self, s) -> np.ndarray:
+        return self.yaw_rad[self.index(s)]
+
+    def curvature(self, s) -> np.ndarray:
+        return self.curvature_per_m[self.index(s)]
+
+    def max_curvature_ahead(self, s: float, horizon_m: float) -> float:
+        """Largest |curvature| (1/m) over [s, s + horizon_m]: what a driver must slow for."""
+        i0 = int(self.index(s))
+        k = max(1, int(horizon_m / self.ds_m))
+        idx = np.arange(i0, i0 + k)
+        idx = idx % len(self.xy) if self.closed else idx[idx < len(self.xy)]
+        return float(np.abs(self.curvature_per_m[idx]).max())
+
+    def lanes_at(self, s: float) -> tuple[np.ndarray, np.ndarray]:
+        """(centre offsets, widths) of the lanes present at s, rightmost first."""
+        i = int(self.index(s))
+        count = int(self.lane_count[i])
+        return self.lane_offsets_m[i, :count], self.lane_widths_m[i, :count]
+
+    def lane_of(self, s, d) -> np.ndarray:
+        """SUMO lane index (0 = rightmost) containing lateral offset d at s; -1 off the road."""
+        i = self.index(s)
+        d = np.asarray(d, dtype=float)
+        offsets = self.lane_offsets_m[i]
+        widths = self.lane_widths_m[i]
+        inside = np.abs(d[..., None] - offsets) <= widths / 2
+        lane = np.where(inside.any(axis=-1), inside.argmax(axis=-1), -1)
+        return lane
+
+    def project(self, x, y, s_hint=None, window_m: float = 40.0) -> tuple[np.ndarray, np.ndarray]:
+        """(s, d) of network points; searches +-window_m around s_hint when given, else all."""
+        px = np.atleast_1d(np.asarray(x, dtype=float))
+        py = np.atleast_1d(np.asarray(y, dtype=float))
+        n = len(self.xy)
+        if s_hint is None:
+            # Global search in chunks of points, nearest vertex first, then refine locally.
+            best = np.empty(len(px), dtype=np.int64)
+            for a in range(0, len(px), 64):
+                dx = self.xy[None, :, 0] - px[a : a + 64, None]
+                dy = self.xy[None, :, 1] - py[a : a + 64, None]
+                best[a : a + 64] = np.argmin(dx * dx + dy * dy, axis=1)
+            s_hint = best * self.ds_m
+            window_m = 3 * self.ds_m
+        hint = np.atleast_1d(np.asarray(s_hint, dtype=float))
+        k = int(window_m / self.ds_m) + 1
+        offsets = np.arange(-k, k + 1)
+        i0 = np.floor(hint / self.ds_m).astype(np.int64)[:, None] + offsets
+        if self.closed:
+            i0 %= n
+            i1 = (i0 + 1) % n
+        else:
+            i0 = np.clip(i0, 0, n - 2)
+            i1 = i0 + 1
+        ax, ay = self.xy[i0, 0], self.xy[i0, 1]
+        bx, by = self.xy[i1, 0], self.xy[i1, 1]
+        ex, ey = bx - ax, by - ay
+        seg2 = ex * ex + ey * ey
+        t = ((px[:, None] - ax) * ex + (py[:, None] - ay) * ey) / np.where(seg2 > 0, seg2, 1.0)
+        t = np.clip(t, 0.0, 1.0)
+        cx, cy = ax + t * ex - px[:, None], ay + t * ey - py[:, None]
+        dist2 = cx * cx + cy * cy
+        j = np.argmin(dist2, axis=1)
+        rows = np.arange(len(px))
+        seg_i, seg_t = i0[rows, j], t[rows, j]
+        s = self.wrap(seg_i * self.ds_m + seg_t * np.sqrt(seg2[rows, j]))
+        # d: signed by the cross product of the segment direction and the point offset.
+        cross = ex[rows, j] * (py - ay[rows, j]) - ey[rows, j] * (px - ax[rows, j])
+        d = np.sign(cross) * np.sqrt(dist2[rows, j])
+        return s, d
+
+    @functools.cached_property
+    def _xy_lists(self) -> tuple[list[float], list[float]]:
+        return self.xy[:, 0].tolist(), self.xy[:, 1].tolist()
+
+    def project_one(
+        self, x: float, y: float, s_hint: float, window: int = 3
+    ) -> tuple[float, float]:
+        """(s, d) of one point near s_hint, in plain Python (a few microseconds per call).
+
+        Searches `window` segments either side of the hint and walks on while the nearest
+        segment is at the window's edge, so a stale hint still converges.
+        """
+        xs, ys = self._xy_lists
+        n = len(xs)
+        centre = int(s_hint / self.ds_m)
+        for _ in range(64):
+            best = (math.inf, 0, 0.0, 0.0)
+            for i in range(centre - window, centre + window + 1):
+                if self.closed:
+                    i0, i1 = i % n, (i + 1) % n
+                elif 0 <= i < n - 1:
+                    i0, i1 = i, i + 1
+                else:
+                    continue
+                ax, ay = xs[i0], ys[i0]
+                ex, ey = xs[i1] - ax, ys[i1] - ay
+                seg2 = ex * ex + ey * ey or 1.0
+                t = min(1.0, max(0.0, ((x - ax) * ex + (y - ay) * ey) / seg2))
+                cx, cy = ax + t * ex - x, ay + t * ey - y
+                dist2 = cx * cx + cy * cy
+                if dist2 < best[0]:
+                    cross = ex * (y - ay) - ey * (x - ax)
+                    best = (dist2, i, t * math.sqrt(seg2), math.copysign(math.sqrt(dist2), cross))
+            offset = best[1] - centre
+            if abs(offset) < window or (not self.closed and best[1] in (0, n - 2)):
+                break
+            centre = best[1]
+        s = best[1] * self.ds_m + best[2]
+        return float(self.wrap(s)) if self.closed else s, best[3]
+
+    def sumo_to_sd(self, lane_id: str, lane_pos_m: float, lateral_m: float) -> tuple[float, float]:
+        """(s, d) of a SUMO lane position; (nan, nan) for a lane off the route."""
+        ref = self.lanes.get(lane_id) if self.lanes else None
+        if ref is None:
+            return math.nan, math.nan
+        s = ref.s0_m + lane_pos_m * ref.scale
+        if self.closed:
+            s %= self.length_m
+        return s, ref.offset_m + lateral_m
+
+    def sumo_position(self, s: float) -> tuple[str, float]:
+        """(route edge id, position along it in SUMO's metres) of road coordinate s."""
+        s = float(self.wrap(s))
+        k = int(np.searchsorted(np.asarray(self.edge_s0_m), s, side="right")) - 1
+        k = max(0, k)
+        edge = self.edges[k]
+        ref = self.lanes[f"{edge}_0"]
+        return edge, (s - self.edge_s0_m[k]) / ref.scale
+
+
+# ---------------------------------------------------------------------- helpers
+def _resample(points: np.ndarray, count: int) -> np.ndarray:
+    """`count` points evenly spaced by arc length along a polyline (endpoints kept)."""
+    seg = np.hypot(*np.diff(points, axis=0).T)
+    cum = np.concatenate([[0.0], np.cumsum(seg)])
+    target = np.linspace(0.0, cum[-1], count)
+    return np.stack([np.interp(target, cum, points[:, 0]), np.interp(target, cum, points[:, 1])], 1)
+
+
+def _edge_cross_sections(lanes, ds_m: float):
+    """Carriageway samples of one edge: centre xy, lane offsets/widths, borders, centre length."""
+    shapes = [np.asarray(lane.getShape(), dtype=float) for lane in lanes]
+    approx = max(np.hypot(*np.diff(s, axis=0).T).sum() for s in shapes)
+    count = max(2, int(math.ceil(approx / ds_m)) + 1)
+    centres = np.stack([_resample(s, count) for s in shapes])  # (lanes, count, 2)
+    widths = np.array([lane.getWidth() for lane in lanes])
+    mid = centres.mean(axis=0)
+    tangent = np.gradient(mid, axis=0)
+    tangent /= np.linalg.norm(tangent, axis=1, keepdims=True) + 1e-12
+    normal = np.stack([-tangent[:, 1], tangent[:, 0]], axis=1)  # left of the driving direction
+    left = centres[-1] + normal * widths[-1] / 2
+    right = centres[0] - normal * widths[0] / 2
+    centre = (left + right) / 2
+    half = np.einsum("ij,ij->i", left - right, normal) / 2
+    offsets = np.einsum("lij,ij->il", centres - centre[None], normal)
+    length = float(np.hypot(*np.diff(centre, axis=0).T).sum())
+    return centre, offsets, np.tile(widths, (count, 1)), half, -half, length
+
+
+def _assemble(
+    xy, offsets, widths, left, right, *, closed: bool, ds_m: float, name: str, marks=()
+) -> tuple[Road, list[float]]:
+    """Resample irregular centreline samples (with per-sample lane data) at a uniform ds_m;
+    also return the arc length at each original sample index in `marks`."""
+    pts = np.vstack([xy, xy[:1]]) if closed else xy
+    seg = np.hypot(*np.diff(pts, axis=0).T)
+    cum = np.concatenate([[0.0], np.cumsum(seg)])
+    keep = np.concatenate([[True], seg > 1e-9])  # np.interp needs strictly increasing s
+    length = float(cum[-1])
+    count = int(round(length / ds_m))
+    ds = length / count if closed else ds_m
+    if not closed:
+        count = int(math.floor(length / ds)) + 1
+    s = np.arange(count) * ds
+    kx, ky, kc = pts[keep, 0], pts[keep, 1], cum[keep]
+    new_xy = np.stack([np.interp(s, kc, kx), np.interp(s, kc, ky)], axis=1)
+    # Lane attributes are piecewise constant: take the nearest original sample at or below s.
+    src = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(xy) - 1)
+    ahead = (
+        np.roll(new_xy, -1, axis=0)
+        if closed
+        else np.vstack([new_xy[1:], 2 * new_xy[-1:] - new_xy[-2:-1]])
+    )
+    behind = (
+        np.roll(new_xy, 1, axis=0)
+        if closed
+        else np.vstack([2 * new_xy[:1] - new_xy[1:2], new_xy[:-1]])
+    )
+    yaw = np.arctan2(ahead[:, 1] - behind[:, 1], ahead[:, 0] - behind[:, 0])
+    dyaw = np.angle(np.exp(1j * (np.roll(yaw, -1) - yaw)))
+    if not closed:
+        dyaw[-1] = 0.0
+    raw = dyaw / ds
+    window = max(1, int(round(10.0 / ds)))  # 10 m moving average: polyline corners are not bends
+    kernel = np.ones(window) / window
+    if closed:
+        padded = np.concatenate([raw[-window:], raw, raw[:window]])
+        curvature = np.convolve(padded, kernel, mode="same")[window:-window]
+    else:
+        curvature = np.convolve(raw, kernel, mode="same")
+    lane_offsets = offsets[src]
+    road = Road(
+        xy=new_xy,
+        ds_m=ds,
+        closed=closed,
+        length_m=length,
+        yaw_rad=yaw,
+        curvature_per_m=curvature,
+        lane_count=np.sum(~np.isnan(lane_offsets), axis=1),
+        lane_offsets_m=lane_offsets,
+        lane_widths_m=widths[src],
+        left_border_m=left[src],
+        right_border_m=right[src],
+        name=name,
+    )
+    return road, [float(cum[m]) for m in marks]
+
+
+def _with_lane_refs(
+    road: Road, net, route: tuple[str, ...], edge_s0: tuple[float, ...], own_len: list[float]
+) -> Road:
+    """Attach the SUMO lane -> road placement table: the route's lanes, and the junction lanes
+    between consecutive route edges (the gap between one edge's end and the next one's start)."""
+    lanes: dict[str, LaneRef] = {}
+    for k, edge_id in enumerate(route):
+        edge = net.getEdge(edge_id)
+        s0 = edge_s0[k]
+        i = int(road.index(s0 + own_len[k] / 2))
+        for lane in edge.getLanes():
+            lanes[lane.getID()] = LaneRef(
+                s0, own_len[k] / lane.getLength(), float(road.lane_offsets_m[i, lane.getIndex()])
+            )
+        if k + 1 < len(route):
+            gap = edge_s0[k + 1] - (s0 + own_len[k])
+        elif road.closed:
+            gap = road.length_m - (s0 + own_len[k])
+        else:
+            continue
+        nxt = route[(k + 1) % len(route)]
+        for to, conns in edge.getOutgoing().items():
+            if to.getID() != nxt:
+                continue
+            for conn in conns:
+                via = conn.getViaLaneID()
+                if via:
+                    via_len = max(net.getLane(via).getLength(), 1e-3)
+                    from_ref = lanes[conn.getFromLane().getID()]
+                    lanes[via] = LaneRef(
+                        s0 + own_len[k], max(gap, 0.0) / via_len, from_ref.offset_m
+                    )
+    return dataclasses.replace(road, edges=route, edge_s0_m=edge_s0, lanes=lanes)
+
+
+__all__ = ["LaneRef", "Road", "RouteError"]
