@@ -46,12 +46,13 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def cmd_nets_build(args: argparse.Namespace) -> int:
     from cosim import tracks
+    from cosim.trackplot import plot_tracks
 
     paths = tracks.build_all(args.specs, args.out)
     for p in paths:
         print(p)
     if not args.no_figure:
-        print(tracks.plot_tracks(Path(args.out) / "tracks.png"))
+        print(plot_tracks(Path(args.out) / "tracks.png"))
     return 0
 
 

@@ -248,13 +248,23 @@ def get_path(data: Mapping[str, Any], dotted: str) -> Any:
 
 @functools.cache
 def _source_comments(cls: type) -> dict[str, str]:
-    """Trailing `# comment` of each field line in a dataclass's source (for plain fields)."""
+    """The `# comment` of each field in a dataclass's source: trailing, or the line(s) above."""
     try:
         source = inspect.getsource(cls)
     except (OSError, TypeError):
         return {}
-    found = re.findall(r"^\s+(\w+)\s*:[^#\n]*#\s*(.+)$", source, flags=re.MULTILINE)
-    return {name: text.strip() for name, text in found}
+    found: dict[str, str] = {}
+    above: list[str] = []
+    for line in source.splitlines():
+        stripped = line.strip()
+        if stripped.startswith("#"):
+            above.append(stripped.lstrip("# ").strip())
+            continue
+        match = re.match(r"^\s+(\w+)\s*:[^#]*?(?:#\s*(.+))?$", line)
+        if match and "=" in line:
+            found[match.group(1)] = (match.group(2) or " ".join(above)).strip()
+        above = []
+    return found
 
 
 def reference_markdown(cls: type, title: str) -> str:

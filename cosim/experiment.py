@@ -20,10 +20,12 @@ from pathlib import Path
 from cosim import vehicle
 from cosim.bridge import Bridge, HostPose, HostSpec, SimulationError
 from cosim.config import RunConfig
+from cosim.configio import ConfigError
 from cosim.controller.autopilot import Autopilot
 from cosim.controller.base import Observation
 from cosim.recording import Recorder, atomic_output
 from cosim.road import Road
+from cosim.routes import RouteError
 from cosim.state import HostCommand
 from cosim.tracks import resolve_network
 from cosim.traffic import assign_profiles, load_profiles, place_agents
@@ -49,7 +51,10 @@ class Scene:
 
 def prepare(cfg: RunConfig) -> Scene:
     """Resolve the network and route, the agents and the Host's start; raise on bad input."""
-    net_path = resolve_network(cfg.network)
+    try:
+        net_path = resolve_network(cfg.network)
+    except ValueError as error:
+        raise RouteError(f"network: {error}") from None
     road = Road.from_net(net_path, cfg.route)
     profiles = load_profiles(cfg.agents.profiles)
     names = assign_profiles(cfg.agents.count, cfg.agents.behaviours, profiles, cfg.seed)
@@ -57,8 +62,6 @@ def prepare(cfg: RunConfig) -> Scene:
     lanes = int(road.lane_count[int(road.index(start_s))])
     lane = lanes // 2 if cfg.host.start_lane < 0 else cfg.host.start_lane
     if not 0 <= lane < lanes:
-        from cosim.configio import ConfigError
-
         raise ConfigError(f"host.start_lane: {lane} is not a lane here (0..{lanes - 1})")
     car = cfg.host.car
     host = HostSpec(car.length_m, car.width_m, start_s, lane)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import contextlib
 import csv
 import gzip
+import io
 import json
 import os
 import shutil
@@ -82,9 +83,9 @@ class Recorder:
         self.host_rows: list[tuple] = []  # t, s, d, speed, steer, accel, brake, lane
         self._traj = None
         if config.output.trajectories:
-            self._traj_file = gzip.open(  # noqa: SIM115 - open for the whole run, closed in finish()
-                folder / "trajectories.csv.gz", "wt", newline=""
-            )
+            # mtime=0: the same run gives byte-identical files. Open for the whole run.
+            raw = gzip.GzipFile(folder / "trajectories.csv.gz", "wb", mtime=0)
+            self._traj_file = io.TextIOWrapper(raw, newline="")
             self._traj = csv.writer(self._traj_file)
             self._traj.writerow(TRAJECTORY_COLUMNS)
         (folder / "config.yaml").write_text(yaml.safe_dump(to_dict(config), sort_keys=False))

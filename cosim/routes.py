@@ -76,7 +76,7 @@ def find_loop(net, max_starts: int = 200) -> tuple[str, ...]:
     )
     best: tuple[float, tuple[str, ...]] = (0.0, ())
     for start in edges[:max_starts]:
-        walk, seen, edge = [start], {start.getID()}, start
+        walk, seen, edge, closed = [start], {start.getID()}, start, False
         while True:
             options = [
                 e
@@ -87,10 +87,11 @@ def find_loop(net, max_starts: int = 200) -> tuple[str, ...]:
                 break
             edge = min(options, key=lambda e: (_heading_change(walk[-1], e), e.getID()))
             if edge.getID() in seen:
+                closed = edge is start
                 break
             walk.append(edge)
             seen.add(edge.getID())
-        if edge is start or (len(walk) > 1 and start in walk[-1].getOutgoing()):
+        if closed and len(walk) > 1:
             length = sum(e.getLength() for e in walk)
             if length > best[0]:
                 best = (length, tuple(e.getID() for e in walk))

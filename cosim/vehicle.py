@@ -52,6 +52,7 @@ class CarParams:
     idle_rpm: float = 800.0  # engine idle
     redline_rpm: float = 7000.0  # fuel cut above this
     launch_rpm: float = 3000.0  # clutch-slip engine speed at full throttle from rest
+    # rpm knots of the full-throttle torque curve below (a 2-litre petrol engine)
     torque_rpm: tuple[float, ...] = (800.0, 1500.0, 2500.0, 3500.0, 4500.0, 5500.0, 6500.0, 7000.0)
     torque_nm: tuple[float, ...] = (125.0, 155.0, 185.0, 198.0, 200.0, 192.0, 170.0, 150.0)  # 2 l
     friction_nm: float = 12.0  # engine drag torque at 0 rpm (engine braking)

@@ -1,0 +1,74 @@
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from cosim.bridge import (
+    Bridge,
+    HostPose,
+    HostSpec,
+    centre_from_front,
+    front_from_centre,
+    sumo_angle_from_yaw,
+    yaw_from_sumo_angle,
+)
+from cosim.traffic import AgentPlacement, load_profiles
+
+
+@pytest.mark.parametrize("yaw", [0.0, 0.3, math.pi / 2, -2.0, math.pi - 1e-6])
+def test_angle_and_front_bumper_conversions_round_trip(yaw: float) -> None:
+    assert math.isclose(yaw_from_sumo_angle(sumo_angle_from_yaw(yaw)), yaw, abs_tol=1e-9)
+    fx, fy = front_from_centre(10.0, -3.0, yaw, 4.5)
+    assert math.dist((fx, fy), (10.0, -3.0)) == pytest.approx(2.25)
+    assert centre_from_front(fx, fy, yaw, 4.5) == pytest.approx((10.0, -3.0))
+
+
+def test_sumo_angle_convention() -> None:
+    assert sumo_angle_from_yaw(math.pi / 2) == pytest.approx(0.0)  # heading north
+    assert sumo_angle_from_yaw(0.0) == pytest.approx(90.0)  # heading east
+
+
+def _contacts_with_host_at(road, s_host: float, d_host: float, agent_s: float, lane: int):
+    """Run a few steps with the Host held overlapping one slow agent; collect contacts."""
+    profiles = load_profiles({"parked": {"maxSpeed": 0.01, "accel": 0.01, "decel": 9}})
+    agents = [AgentPlacement("agent0", "parked", agent_s, lane)]
+    host = HostSpec(4.5, 1.8, s_host, 1)
+    x, y = road.point(s_host, d_host)
+    pose = HostPose(float(x), float(y), float(road.tangent_yaw(s_host)), 0.0)
+    found = []
+    with Bridge(
+        "sumo_nets/test.net.xml", road, step_s=0.1, seed=0, agents=agents,
+        profiles=profiles, host=host, horizon_s=10,
+    ) as bridge:  # fmt: skip
+        found += bridge.start(pose).collisions
+        for _ in range(20):
+            found += bridge.step(pose).collisions
+    return found
+
+
+@pytest.mark.slow
+def test_host_overlapping_an_agent_from_behind_is_one_contact(test_road) -> None:
+    agent_s = 200.0
+    found = _contacts_with_host_at(test_road, agent_s - 4.0, 0.0, agent_s, 1)
+    host_hits = [c for c in found if "host" in (c.a, c.b)]
+    assert len(host_hits) == 1
+    assert host_hits[0].kind == "rear"
+
+
+@pytest.mark.slow
+def test_host_straddling_a_lane_boundary_side_swipe_is_one_contact(test_road) -> None:
+    # Agent in the left lane (centre d = +4); Host centre at d = +2.6: 0.4 m lateral overlap.
+    agent_s = 300.0
+    found = _contacts_with_host_at(test_road, agent_s, 2.6, agent_s, 2)
+    host_hits = [c for c in found if "host" in (c.a, c.b)]
+    assert len(host_hits) == 1
+    assert host_hits[0].kind == "side" and host_hits[0].source == "geometry"
+
+
+@pytest.mark.slow
+def test_no_contact_when_cars_are_0_3_m_apart(test_road) -> None:
+    agent_s = 300.0
+    # Left-lane agent at d = +4 with width 1.8 spans d >= 3.1; Host spans d <= 2.8.
+    found = _contacts_with_host_at(test_road, agent_s, 1.9, agent_s, 2)
+    assert [c for c in found if "host" in (c.a, c.b)] == []

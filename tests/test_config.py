@@ -1,0 +1,56 @@
+from __future__ import annotations
+
+import pytest
+
+from cosim.config import RunConfig, config_from_dict, load_run_config, reference
+from cosim.configio import ConfigError, parse_override, set_path
+
+
+def test_defaults_and_nested_overrides() -> None:
+    cfg = config_from_dict({}, ["agents.count=7", "host.car.mass_kg=1500", "route=[a, b]"])
+    assert cfg.agents.count == 7
+    assert cfg.host.car.mass_kg == 1500.0 and isinstance(cfg.host.car.mass_kg, float)
+    assert cfg.route == ("a", "b")
+    assert RunConfig().agents.count == 20
+
+
+def test_yaml_file_holds_only_differences(tmp_path) -> None:
+    f = tmp_path / "e.yaml"
+    f.write_text("network: oval\nagents:\n  count: 3\n")
+    cfg = load_run_config(f, ["agents.behaviours={normal: 1}"])
+    assert cfg.network == "oval" and cfg.agents.count == 3
+    assert cfg.agents.behaviours == {"normal": 1.0}
+    assert cfg.agents.min_gap_m == RunConfig().agents.min_gap_m
+
+
+@pytest.mark.parametrize(
+    ("data", "message"),
+    [
+        ({"lapz": 1}, "lapz: unknown key"),
+        ({"agents": {"count": 1.5}}, "agents.count: expected int"),
+        ({"agents": 3}, "agents: expected a mapping"),
+        ({"laps": -1}, "laps: expected a value >= 0"),
+        ({"output": {"video": "yes"}}, "output.video: expected bool"),
+        ({"host": {"car": {"gear_ratios": [1, "x"]}}}, "host.car.gear_ratios[1]: expected float"),
+    ],
+)
+def test_errors_name_the_key_path(data, message) -> None:
+    with pytest.raises(ConfigError) as info:
+        config_from_dict(data)
+    assert str(info.value).startswith(message)
+
+
+def test_override_parsing() -> None:
+    assert parse_override("a.b=[1, 2]") == ("a.b", [1, 2])
+    assert parse_override("seed=3") == ("seed", 3)
+    assert set_path({"a": {"c": 1}}, "a.b", 2) == {"a": {"c": 1, "b": 2}}
+    with pytest.raises(ConfigError):
+        parse_override("novalue")
+
+
+def test_reference_documents_every_key() -> None:
+    text = reference()
+    for key in ["`network`", "`agents.count`", "`host.car.mass_kg`", "`controller.kind`"]:
+        assert key in text
+    rows = [r for r in text.splitlines() if r.startswith("| `")]
+    assert all(not r.rstrip().endswith("|  |") for r in rows), "a key without documentation"

@@ -1,0 +1,69 @@
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from cosim.road import Road
+from cosim.routes import RouteError, load_net, validate_route
+
+
+def test_projection_round_trips_on_a_curved_loop(ellipse_road: Road) -> None:
+    rng = np.random.default_rng(0)
+    s = rng.uniform(0, ellipse_road.length_m, 200)
+    d = rng.uniform(-6, 6, 200)
+    xy = ellipse_road.point(s, d)
+    s2, d2 = ellipse_road.project(xy[:, 0], xy[:, 1])
+    assert np.allclose(ellipse_road.ds_between(s, s2), 0, atol=0.05)
+    assert np.allclose(d, d2, atol=0.05)
+
+
+def test_single_point_projection_agrees_and_follows_a_stale_hint(ellipse_road: Road) -> None:
+    for s, d in [(10.0, 1.5), (500.0, -3.0), (ellipse_road.length_m - 2.0, 5.0)]:
+        x, y = ellipse_road.point(s, d)
+        s1, d1 = ellipse_road.project_one(float(x), float(y), s - 25.0)
+        assert abs(float(ellipse_road.ds_between(s, s1))) < 0.05
+        assert d1 == pytest.approx(d, abs=0.05)
+
+
+def test_lanes_curvature_and_borders(ellipse_road: Road) -> None:
+    offsets, widths = ellipse_road.lanes_at(100.0)
+    assert np.allclose(offsets, [-4, 0, 4]) and np.allclose(widths, 4)
+    assert ellipse_road.lane_of(100.0, 3.0) == 2  # SUMO numbering: 2 = leftmost of three
+    assert ellipse_road.lane_of(100.0, -7.0) == -1
+    # Counter-clockwise ellipse: curvature positive (left), tightest at the ends of the long axis.
+    assert (ellipse_road.curvature_per_m > 0).all()
+    assert ellipse_road.curvature(0.0) == pytest.approx(300 / 150**2, rel=0.05)
+
+
+def test_test_track_from_its_net(test_road: Road) -> None:
+    assert test_road.closed and 2000 < test_road.length_m < 5000
+    assert set(test_road.lane_count.tolist()) == {3}
+    assert np.allclose(test_road.lane_widths_m[:, :3], 4.0)
+    # The lane table maps SUMO lane positions back onto the road.
+    edge = test_road.edges[1]
+    s, d = test_road.sumo_to_sd(f"{edge}_2", 10.0, 0.0)
+    assert float(test_road.ds_between(test_road.edge_s0_m[1], s)) == pytest.approx(10.0, abs=0.3)
+    assert d == pytest.approx(4.0, abs=0.1)
+
+
+def test_route_validation_names_the_broken_pair() -> None:
+    from cosim.tracks import resolve_network
+
+    net = load_net(resolve_network("test"))
+    edges = [e.getID() for e in net.getEdges(withInternal=False)]
+    with pytest.raises(RouteError, match="does not connect"):
+        validate_route(net, (edges[0], edges[0]))
+    with pytest.raises(RouteError, match="not in the network"):
+        validate_route(net, ("nope",))
+
+
+def test_open_route_is_not_closed(test_road: Road) -> None:
+    from cosim.tracks import resolve_network
+
+    open_road = Road.from_net(resolve_network("test"), test_road.edges[:3])
+    assert not open_road.closed
+    assert open_road.length_m < test_road.length_m
+    assert float(open_road.wrap(-5.0)) == 0.0
+    assert math.isclose(float(open_road.wrap(1e9)), open_road.length_m)

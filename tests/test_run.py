@@ -1,0 +1,57 @@
+"""End-to-end runs through SUMO (slow: seconds each)."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import pytest
+
+from cosim.config import config_from_dict
+from cosim.experiment import run
+
+QUICK = ["laps=0.15", "agents.count=10", "controller.kind=autopilot"]
+
+
+def _metrics(out) -> dict:
+    m = json.loads((out / "metrics.json").read_text())
+    m.pop("wall_time_s")
+    m.pop("steps_per_s")
+    return m
+
+
+@pytest.mark.slow
+def test_same_seed_twice_gives_identical_metrics(tmp_path) -> None:
+    cfg = config_from_dict({}, [*QUICK, "seed=3", "output.trajectories=true"])
+    run(cfg, tmp_path / "a")
+    run(cfg, tmp_path / "b")
+    assert _metrics(tmp_path / "a") == _metrics(tmp_path / "b")
+    assert (tmp_path / "a" / "trajectories.csv.gz").read_bytes() == (
+        tmp_path / "b" / "trajectories.csv.gz"
+    ).read_bytes()
+
+
+@pytest.mark.slow
+def test_a_run_writes_its_results(tmp_path) -> None:
+    cfg = config_from_dict({}, QUICK)
+    metrics = run(cfg, tmp_path / "r")
+    for name in ["config.yaml", "metrics.json", "collisions.csv", "run.png"]:
+        assert (tmp_path / "r" / name).is_file()
+    assert metrics["status"] == "ok" and metrics["end_reason"] == "laps"
+    assert metrics["laps"] == pytest.approx(0.15, abs=0.01)
+    assert metrics["agents"] == 10
+    for key in ["sim_time_s", "host_distance_m", "mean_speed_kmh", "max_speed_kmh", "wall_time_s"]:
+        assert key in metrics
+    with open(tmp_path / "r" / "collisions.csv") as f:
+        assert next(csv.reader(f)) == [
+            "t_s", "a", "b", "kind", "rel_speed_mps", "source", "damage",
+        ]  # fmt: skip
+    assert not list(tmp_path.glob(".r.partial*"))
+
+
+@pytest.mark.slow
+def test_open_route_ends_at_its_end(tmp_path, test_road) -> None:
+    route = list(test_road.edges[:2])
+    cfg = config_from_dict({"route": route}, ["laps=5", "agents.count=4"])
+    metrics = run(cfg, tmp_path / "open")
+    assert metrics["status"] == "ok" and metrics["end_reason"] == "route_end"
