@@ -23,7 +23,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import libsumo
-import numpy as np
 
 from cosim.damage import ContactTracker
 from cosim.road import Road
@@ -110,6 +109,7 @@ class Bridge:
         self._host_s = host.s_m if host else 0.0
         self._host_pose: HostPose | None = None
         self._respawn: dict[str, AgentPlacement] = {}
+        self._lanes: dict[str, tuple[str, int, object]] = {}
 
     # ------------------------------------------------------------------ lifecycle
     def __enter__(self) -> Bridge:
@@ -236,48 +236,53 @@ class Bridge:
                 departPos="base", departLane="best", departSpeed="desired",
             )  # fmt: skip
 
+    def _lane_info(self, lane_id: str) -> tuple[str, int, object]:
+        """(edge id, lane index, Road placement or None) of a SUMO lane id, cached."""
+        info = self._lanes.get(lane_id)
+        if info is None:
+            edge, _, index = lane_id.rpartition("_")
+            ref = self.road.lanes.get(lane_id) if self.road.lanes else None
+            info = self._lanes[lane_id] = (edge, int(index) if index.isdigit() else -1, ref)
+        return info
+
     def _snapshot(self, collisions: list[tuple[str, str]]) -> Snapshot:
         vehicle = libsumo.vehicle
         road = self.road
+        closed, loop_m = road.closed, road.length_m
         agents: list[VehicleState] = []
         host: VehicleState | None = None
         for vid in vehicle.getIDList():
             length, width = self._sizes[vid]
+            lane_id = vehicle.getLaneID(vid)
+            edge, lane_index, ref = self._lane_info(lane_id)
             if vid == HOST_ID and self._host_pose is not None:
                 pose = self._host_pose
                 x, y, yaw, speed = pose.x_m, pose.y_m, pose.yaw_rad, pose.speed_mps
                 s, d = road.project_one(x, y, self._host_s)
                 self._host_s = s
-                host = VehicleState(
-                    vid, x, y, yaw, speed, length, width,
-                    vehicle.getRoadID(vid), vehicle.getLaneIndex(vid), s, d,
-                )  # fmt: skip
+                host = VehicleState(vid, x, y, yaw, speed, length, width, edge, lane_index, s, d)
                 continue
             fx, fy = vehicle.getPosition(vid)
             yaw = yaw_from_sumo_angle(vehicle.getAngle(vid))
             x, y = centre_from_front(fx, fy, yaw, length)
-            s, d = road.sumo_to_sd(
-                vehicle.getLaneID(vid),
-                vehicle.getLanePosition(vid) - 0.5 * length,
-                vehicle.getLateralLanePosition(vid),
-            )
+            half = 0.5 * length
+            if ref is None:
+                s = d = math.nan
+            else:
+                s = ref.s0_m + (vehicle.getLanePosition(vid) - half) * ref.scale
+                if closed:
+                    s %= loop_m
+                d = ref.offset_m + vehicle.getLateralLanePosition(vid)
             state = VehicleState(
-                vid, x, y, yaw, vehicle.getSpeed(vid), length, width,
-                vehicle.getRoadID(vid), vehicle.getLaneIndex(vid), s, d,
-            )  # fmt: skip
+                vid, x, y, yaw, vehicle.getSpeed(vid), length, width, edge, lane_index, s, d
+            )
             if vid == HOST_ID:
                 host = state
             else:
                 agents.append(state)
         cars = agents if host is None else [host, *agents]
-        boxes = np.array([(c.x_m, c.y_m, c.yaw_rad, c.length_m, c.width_m) for c in cars])
-        speeds = np.array([c.speed_mps for c in cars])
         t_s = self._step * self.step_s
-        contacts = (
-            self._tracker.update(t_s, [c.id for c in cars], boxes, speeds, collisions)
-            if len(cars) > 1
-            else []
-        )
+        contacts = self._tracker.update(t_s, cars, collisions) if len(cars) > 1 else []
         return Snapshot(t_s, self._step, host, tuple(agents), tuple(contacts))
 
     def bare_step(self) -> None:

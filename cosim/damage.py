@@ -21,8 +21,6 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 
-import numpy as np
-
 from cosim.state import Contact
 
 MPS_TO_KMH = 3.6  # km/h per m/s
@@ -31,14 +29,6 @@ MPS_TO_KMH = 3.6  # km/h per m/s
 def damage_points(rel_speed_mps: float) -> float:
     """Damage of one contact: 1 point per km/h of impact speed, at least 1."""
     return float(max(1, round(rel_speed_mps * MPS_TO_KMH)))
-
-
-def box_corners(x: float, y: float, yaw: float, length: float, width: float) -> np.ndarray:
-    """(4, 2) corners of a car's footprint, centre (x, y), heading yaw (rad, CCW from +x)."""
-    c, s = math.cos(yaw), math.sin(yaw)
-    hl, hw = length / 2, width / 2
-    local = ((hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw))
-    return np.array([(x + c * lx - s * ly, y + s * lx + c * ly) for lx, ly in local])
 
 
 def penetration(a: Sequence[float], b: Sequence[float]) -> tuple[float, int] | None:
@@ -73,16 +63,27 @@ def contact_kind(axis: int, yaw_a: float, yaw_b: float) -> str:
     return "rear" if same_way else "frontal"
 
 
-def candidate_pairs(x: np.ndarray, y: np.ndarray, reach: np.ndarray) -> Iterable[tuple[int, int]]:
-    """Index pairs whose centres are closer than the sum of their half-diagonals (broad phase)."""
-    n = len(x)
-    if n < 2:
-        return ()
-    dx = x[:, None] - x[None, :]
-    dy = y[:, None] - y[None, :]
-    limit = reach[:, None] + reach[None, :]
-    close = np.triu(dx * dx + dy * dy < limit * limit, k=1)
-    return zip(*np.nonzero(close))
+def candidate_pairs(cars: Sequence) -> list[tuple[int, int]]:
+    """Index pairs whose centres are closer than the sum of their half-diagonals.
+
+    Sweep and prune on x (pure Python: for ~20 cars this beats building numpy arrays).
+    """
+    order = sorted(range(len(cars)), key=lambda k: cars[k].x_m)
+    reach = [0.5 * math.hypot(c.length_m, c.width_m) for c in cars]
+    widest = 2 * max(reach)
+    pairs = []
+    for a, i in enumerate(order):
+        ci = cars[i]
+        for j in order[a + 1 :]:
+            cj = cars[j]
+            dx = cj.x_m - ci.x_m
+            if dx > widest:
+                break
+            limit = reach[i] + reach[j]
+            dy = cj.y_m - ci.y_m
+            if dx * dx + dy * dy < limit * limit:
+                pairs.append((i, j))
+    return pairs
 
 
 class ContactTracker:
@@ -93,42 +94,44 @@ class ContactTracker:
         self._active: dict[tuple[str, str], int] = {}  # pair -> steps since last seen touching
 
     def update(
-        self,
-        t_s: float,
-        ids: Sequence[str],
-        boxes: np.ndarray,
-        speeds_mps: np.ndarray,
-        sumo_pairs: Iterable[tuple[str, str]] = (),
+        self, t_s: float, cars: Sequence, sumo_pairs: Iterable[tuple[str, str]] = ()
     ) -> list[Contact]:
-        """New contact episodes this step. boxes: (n, 5) rows of x, y, yaw, length, width."""
-        touching: dict[tuple[str, str], tuple[str, int, int, int]] = {}
-        index = {vid: i for i, vid in enumerate(ids)}
-        reach = 0.5 * np.hypot(boxes[:, 3], boxes[:, 4])
-        for i, j in candidate_pairs(boxes[:, 0], boxes[:, 1], reach):
-            hit = penetration(boxes[i], boxes[j])
+        """New contact episodes this step among `cars` (objects with id, x_m, y_m, yaw_rad,
+        length_m, width_m, speed_mps, e.g. VehicleState)."""
+        touching: dict[tuple[str, str], tuple[str, int, object, object]] = {}
+        for i, j in candidate_pairs(cars):
+            hit = penetration(_box(cars[i]), _box(cars[j]))
             if hit is not None:
-                a, b = sorted((ids[i], ids[j]))
-                touching[(a, b)] = ("geometry", hit[1], index[a], index[b])
-        for collider, victim in sumo_pairs:
-            pair = tuple(sorted((collider, victim)))
-            if pair not in touching and pair[0] in index and pair[1] in index:
-                i, j = index[pair[0]], index[pair[1]]
-                hit = penetration(boxes[i], boxes[j])
-                touching[pair] = ("sumo", hit[1] if hit else 0, i, j)
-            elif pair in touching:
-                touching[pair] = ("sumo",) + touching[pair][1:]
+                a, b = sorted((cars[i], cars[j]), key=lambda c: c.id)
+                touching[(a.id, b.id)] = ("geometry", hit[1], a, b)
+        if sumo_pairs:
+            by_id = {c.id: c for c in cars}
+            for collider, victim in sumo_pairs:
+                pair = tuple(sorted((collider, victim)))
+                if pair in touching:
+                    touching[pair] = ("sumo",) + touching[pair][1:]
+                elif pair[0] in by_id and pair[1] in by_id:
+                    a, b = by_id[pair[0]], by_id[pair[1]]
+                    hit = penetration(_box(a), _box(b))
+                    touching[pair] = ("sumo", hit[1] if hit else 0, a, b)
         new: list[Contact] = []
-        for pair, (source, axis, i, j) in touching.items():
+        for pair, (source, axis, a, b) in touching.items():
             if pair not in self._active:
-                vi = speeds_mps[i] * np.array([math.cos(boxes[i, 2]), math.sin(boxes[i, 2])])
-                vj = speeds_mps[j] * np.array([math.cos(boxes[j, 2]), math.sin(boxes[j, 2])])
-                rel = float(np.hypot(*(vi - vj)))
-                kind = contact_kind(axis, float(boxes[i, 2]), float(boxes[j, 2]))
+                rel = math.hypot(
+                    a.speed_mps * math.cos(a.yaw_rad) - b.speed_mps * math.cos(b.yaw_rad),
+                    a.speed_mps * math.sin(a.yaw_rad) - b.speed_mps * math.sin(b.yaw_rad),
+                )
+                kind = contact_kind(axis, a.yaw_rad, b.yaw_rad)
                 new.append(Contact(t_s, pair[0], pair[1], kind, rel, source, damage_points(rel)))
             self._active[pair] = 0
-        for pair in list(self._active):
-            if pair not in touching:
-                self._active[pair] += 1
-                if self._active[pair] >= self._apart_steps:
-                    del self._active[pair]
+        if self._active:
+            for pair in list(self._active):
+                if pair not in touching:
+                    self._active[pair] += 1
+                    if self._active[pair] >= self._apart_steps:
+                        del self._active[pair]
         return new
+
+
+def _box(car) -> tuple[float, float, float, float, float]:
+    return (car.x_m, car.y_m, car.yaw_rad, car.length_m, car.width_m)

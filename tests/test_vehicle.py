@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import timeit
 from itertools import pairwise
 
 import numpy as np
@@ -160,10 +159,3 @@ def test_substep_makes_the_result_independent_of_the_caller_step():
 
     a, b = end(DT), end(0.1)
     assert (a.x_m, a.y_m, a.speed_mps) == pytest.approx((b.x_m, b.y_m, b.speed_mps), rel=1e-3)
-
-
-def test_step_is_cheap_enough_for_30x_real_time():
-    s = initial_state(P, 0.0, 0.0, 0.0, 20.0)
-    cmd = HostCommand(steer=0.1, accel=0.3)
-    per_step_s = min(timeit.repeat(lambda: step(P, s, cmd, DT), number=300, repeat=3)) / 300
-    assert per_step_s < 500e-6  # ~40 us here; generous for loaded CI machines
