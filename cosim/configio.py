@@ -132,6 +132,8 @@ def _coerce(tp: Any, value: Any, path: str) -> Any:
     elif tp is str:
         if isinstance(value, str):
             return value
+        if isinstance(value, int) and not isinstance(value, bool):
+            return str(value)  # YAML reads numeric ids (OSM edge ids) as ints
     else:
         raise TypeError(f"{path}: unsupported annotation {tp!r}")
     raise ConfigError(f"{path}: expected {_type_name(tp)}, got {_describe(value)}")

@@ -20,6 +20,10 @@ import numpy as np
 
 from cosim.routes import RouteError, find_loop, load_net, validate_route
 
+TAPER_M = 60.0  # m over which the reference line follows a change of the carriageway's middle
+HEADING_WINDOW_M = 20.0  # m, the tangent heading is averaged over this length
+CURVATURE_WINDOW_M = 25.0  # m, curvature is averaged over this length
+
 
 @dataclass(frozen=True, eq=False)
 class LaneRef:
@@ -27,7 +31,9 @@ class LaneRef:
 
     s0_m: float
     scale: float
-    offset_m: float
+    offset_m: float  # the lane centre's d at the middle of its edge
+    index: int = -1  # column of lane_offsets_m that follows this lane along s (-1: none)
+    length_m: float = math.inf  # SUMO's length of the lane
 
 
 @dataclass(frozen=True, eq=False)
@@ -84,25 +90,40 @@ class Road:
             closed = validate_route(net, tuple(route))
         else:
             route, closed = find_loop(net), True
-        sections = [_edge_cross_sections(net.getEdge(e).getLanes(), ds_m) for e in route]
-        max_lanes = max(sec[1].shape[1] for sec in sections)
+        edges = [net.getEdge(e) for e in route]
+        backbone = _through_lanes(edges, closed)
+        sections = [_edge_samples(e.getLanes(), k, ds_m) for e, k in zip(edges, backbone)]
+        max_lanes = max(sec.offsets.shape[1] for sec in sections)
 
-        def pad(a: np.ndarray) -> np.ndarray:
-            return np.pad(a, ((0, 0), (0, max_lanes - a.shape[1])), constant_values=np.nan)
+        def cat(name: str) -> np.ndarray:
+            parts = [getattr(sec, name) for sec in sections]
+            if parts[0].ndim == 2 and name in ("offsets", "widths"):
+                parts = [
+                    np.pad(a, ((0, 0), (0, max_lanes - a.shape[1])), constant_values=np.nan)
+                    for a in parts
+                ]
+            return np.concatenate(parts)
 
-        starts = np.cumsum([0] + [len(sec[0]) for sec in sections[:-1]])
-        road, edge_s0 = _assemble(
-            np.concatenate([sec[0] for sec in sections]),
-            np.concatenate([pad(sec[1]) for sec in sections]),
-            np.concatenate([pad(sec[2]) for sec in sections]),
-            np.concatenate([sec[3] for sec in sections]),
-            np.concatenate([sec[4] for sec in sections]),
+        # The carriageway's middle jumps by half a lane where a lane is added or dropped; the
+        # reference line follows it through a taper, so heading and curvature stay smooth.
+        mid = (cat("left") + cat("right")) / 2
+        taper = _moving_average(mid, max(1, int(round(TAPER_M / ds_m))), closed)
+        normal = cat("normal")
+        sizes = [len(sec.xy) for sec in sections]
+        starts = np.cumsum([0] + sizes[:-1])
+        road, marks = _assemble(
+            cat("xy") + normal * taper[:, None],
+            cat("offsets") - taper[:, None],
+            cat("widths"),
+            cat("left") - taper,
+            cat("right") - taper,
             closed=closed,
             ds_m=ds_m,
             name=Path(net_path).stem,
-            marks=starts,
+            marks=[*starts, *(starts + np.array(sizes) - 1)],
         )
-        own_len = [sec[5] for sec in sections]
+        edge_s0 = marks[: len(sections)]
+        own_len = [end - start for start, end in zip(edge_s0, marks[len(sections) :])]
         return _with_lane_refs(road, net, tuple(route), tuple(edge_s0), own_len)
 
     # ------------------------------------------------------------------ queries
@@ -134,8 +155,11 @@ class Road:
         i1 = (i0 + 1) % n if self.closed else np.minimum(i0 + 1, n - 1)
         t = (f - i0)[..., None]
         base = self.xy[i0] * (1 - t) + self.xy[i1] * t
-        yaw = self.yaw_rad[i0]
-        normal = np.stack([-np.sin(yaw), np.cos(yaw)], axis=-1)
+        # The normal turns with the heading between samples (unit vectors interpolated).
+        c = np.cos(self.yaw_rad[i0]) * (1 - t[..., 0]) + np.cos(self.yaw_rad[i1]) * t[..., 0]
+        sn = np.sin(self.yaw_rad[i0]) * (1 - t[..., 0]) + np.sin(self.yaw_rad[i1]) * t[..., 0]
+        norm = np.hypot(c, sn)
+        normal = np.stack([-sn / norm, c / norm], axis=-1)
         return base + normal * np.asarray(d, dtype=float)[..., None]
 
     def tangent_yaw(self, s) -> np.ndarray:
@@ -257,6 +281,10 @@ class Road:
         s = ref.s0_m + lane_pos_m * ref.scale
         if self.closed:
             s %= self.length_m
+        if ref.index >= 0:  # the lane's centre moves where the carriageway tapers
+            centre = self.lane_offsets_m[min(int(s / self.ds_m), len(self.xy) - 1), ref.index]
+            if centre == centre:  # not NaN
+                return s, float(centre) + lateral_m
         return s, ref.offset_m + lateral_m
 
     def sumo_position(self, s: float) -> tuple[str, float]:
@@ -266,7 +294,8 @@ class Road:
         k = max(0, k)
         edge = self.edges[k]
         ref = self.lanes[f"{edge}_0"]
-        return edge, (s - self.edge_s0_m[k]) / ref.scale
+        # s inside the junction gap after an edge maps to the edge's end.
+        return edge, min((s - self.edge_s0_m[k]) / ref.scale, ref.length_m - 0.1)
 
 
 # ---------------------------------------------------------------------- helpers
@@ -278,24 +307,86 @@ def _resample(points: np.ndarray, count: int) -> np.ndarray:
     return np.stack([np.interp(target, cum, points[:, 0]), np.interp(target, cum, points[:, 1])], 1)
 
 
-def _edge_cross_sections(lanes, ds_m: float):
-    """Carriageway samples of one edge: centre xy, lane offsets/widths, borders, centre length."""
+@dataclass(frozen=True, eq=False)
+class _EdgeSamples:
+    """One edge sampled along its through lane: positions and the lanes relative to it."""
+
+    xy: np.ndarray  # (n, 2) through-lane centre
+    normal: np.ndarray  # (n, 2) unit, left of the driving direction
+    offsets: np.ndarray  # (n, lanes) lane centre offsets from the through lane, +left
+    widths: np.ndarray  # (n, lanes)
+    left: np.ndarray  # (n,) offset of the carriageway's left border
+    right: np.ndarray  # (n,) offset of its right border
+    length_m: float  # length of the through lane's centre
+
+
+def _through_lanes(edges, closed: bool) -> list[int]:
+    """One lane index per edge forming a connected chain (the line the Road is built on).
+
+    Starts in the first edge's leftmost lane (ramps join and leave on the right) and follows
+    lane connections; where a lane has none, the nearest lane of the next edge is taken.
+    """
+    chain = [edges[0].getLaneNumber() - 1]
+    for a, b in zip(edges, edges[1:]):
+        lane = a.getLanes()[chain[-1]]
+        targets = [c.getToLane().getIndex() for c in lane.getOutgoing() if c.getTo() is b]
+        if targets:
+            chain.append(max(targets))
+        else:
+            end = np.asarray(lane.getShape()[-1])
+            starts = [np.hypot(*(np.asarray(ln.getShape()[0]) - end)) for ln in b.getLanes()]
+            chain.append(int(np.argmin(starts)))
+    return chain
+
+
+def _edge_samples(lanes, through: int, ds_m: float) -> _EdgeSamples:
     shapes = [np.asarray(lane.getShape(), dtype=float) for lane in lanes]
-    approx = max(np.hypot(*np.diff(s, axis=0).T).sum() for s in shapes)
-    count = max(2, int(math.ceil(approx / ds_m)) + 1)
-    centres = np.stack([_resample(s, count) for s in shapes])  # (lanes, count, 2)
-    widths = np.array([lane.getWidth() for lane in lanes])
-    mid = centres.mean(axis=0)
-    tangent = np.gradient(mid, axis=0)
+    base_len = float(np.hypot(*np.diff(shapes[through], axis=0).T).sum())
+    count = max(2, int(math.ceil(base_len / ds_m)) + 1)
+    base = _resample(shapes[through], count)
+    tangent = np.gradient(base, axis=0)
     tangent /= np.linalg.norm(tangent, axis=1, keepdims=True) + 1e-12
     normal = np.stack([-tangent[:, 1], tangent[:, 0]], axis=1)  # left of the driving direction
-    left = centres[-1] + normal * widths[-1] / 2
-    right = centres[0] - normal * widths[0] / 2
-    centre = (left + right) / 2
-    half = np.einsum("ij,ij->i", left - right, normal) / 2
-    offsets = np.einsum("lij,ij->il", centres - centre[None], normal)
-    length = float(np.hypot(*np.diff(centre, axis=0).T).sum())
-    return centre, offsets, np.tile(widths, (count, 1)), half, -half, length
+    # Each lane's offset is measured along the through lane's normals (lanes of different
+    # length on bends are not parallel in their own arc-length parameter).
+    line, _ = _assemble(
+        base,
+        np.zeros((count, 1)),
+        np.ones((count, 1)),
+        np.zeros(count),
+        np.zeros(count),
+        closed=False,
+        ds_m=base_len / (count - 1),
+        name="",
+    )
+    s_base = np.linspace(0.0, base_len, count)
+    offsets = np.empty((count, len(lanes)))
+    for k, shape in enumerate(shapes):
+        pts = _resample(shape, count)
+        s_lane, d_lane = line.project(pts[:, 0], pts[:, 1], s_hint=s_base, window_m=30.0)
+        order = np.argsort(s_lane)
+        offsets[:, k] = np.interp(s_base, s_lane[order], d_lane[order])
+    widths = np.array([lane.getWidth() for lane in lanes])
+    return _EdgeSamples(
+        xy=base,
+        normal=normal,
+        offsets=offsets,
+        widths=np.tile(widths, (count, 1)),
+        left=offsets[:, -1] + widths[-1] / 2,
+        right=offsets[:, 0] - widths[0] / 2,
+        length_m=base_len,
+    )
+
+
+def _moving_average(values: np.ndarray, window: int, closed: bool) -> np.ndarray:
+    """Centred moving average over `window` samples (wrapping on loops, edge-padded else)."""
+    if window <= 1:
+        return values.copy()
+    half = window // 2
+    mode = "wrap" if closed else "edge"
+    padded = np.pad(values, (half, window - 1 - half), mode=mode)
+    kernel = np.ones(window) / window
+    return np.convolve(padded, kernel, mode="valid")
 
 
 def _assemble(
@@ -308,10 +399,10 @@ def _assemble(
     cum = np.concatenate([[0.0], np.cumsum(seg)])
     keep = np.concatenate([[True], seg > 1e-9])  # np.interp needs strictly increasing s
     length = float(cum[-1])
-    count = int(round(length / ds_m))
-    ds = length / count if closed else ds_m
-    if not closed:
-        count = int(math.floor(length / ds)) + 1
+    # A uniform spacing close to ds_m that fits the length exactly (an open road keeps both ends).
+    intervals = max(1, int(round(length / ds_m)))
+    ds = length / intervals
+    count = intervals if closed else intervals + 1
     s = np.arange(count) * ds
     kx, ky, kc = pts[keep, 0], pts[keep, 1], cum[keep]
     new_xy = np.stack([np.interp(s, kc, kx), np.interp(s, kc, ky)], axis=1)
@@ -327,18 +418,19 @@ def _assemble(
         if closed
         else np.vstack([2 * new_xy[:1] - new_xy[1:2], new_xy[:-1]])
     )
-    yaw = np.arctan2(ahead[:, 1] - behind[:, 1], ahead[:, 0] - behind[:, 0])
+    tangent = ahead - behind
+    tangent /= np.linalg.norm(tangent, axis=1, keepdims=True) + 1e-12
+    # A centred average of unit tangents is exact on arcs and turns the heading steps at the
+    # vertices of a coarse polyline (OSM) into a smooth turn.
+    window = max(1, int(round(HEADING_WINDOW_M / ds)))
+    tx, ty = (_moving_average(tangent[:, k], window, closed) for k in (0, 1))
+    yaw = np.arctan2(ty, tx)
     dyaw = np.angle(np.exp(1j * (np.roll(yaw, -1) - yaw)))
     if not closed:
         dyaw[-1] = 0.0
     raw = dyaw / ds
-    window = max(1, int(round(10.0 / ds)))  # 10 m moving average: polyline corners are not bends
-    kernel = np.ones(window) / window
-    if closed:
-        padded = np.concatenate([raw[-window:], raw, raw[:window]])
-        curvature = np.convolve(padded, kernel, mode="same")[window:-window]
-    else:
-        curvature = np.convolve(raw, kernel, mode="same")
+    # Polyline corners are not bends: average (OSM nodes lie 10-30 m apart).
+    curvature = _moving_average(raw, max(1, int(round(CURVATURE_WINDOW_M / ds))), closed)
     lane_offsets = offsets[src]
     road = Road(
         xy=new_xy,
@@ -369,7 +461,11 @@ def _with_lane_refs(
         i = int(road.index(s0 + own_len[k] / 2))
         for lane in edge.getLanes():
             lanes[lane.getID()] = LaneRef(
-                s0, own_len[k] / lane.getLength(), float(road.lane_offsets_m[i, lane.getIndex()])
+                s0,
+                own_len[k] / lane.getLength(),
+                float(road.lane_offsets_m[i, lane.getIndex()]),
+                lane.getIndex(),
+                lane.getLength(),
             )
         if k + 1 < len(route):
             gap = edge_s0[k + 1] - (s0 + own_len[k])

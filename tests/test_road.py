@@ -15,16 +15,17 @@ def test_projection_round_trips_on_a_curved_loop(ellipse_road: Road) -> None:
     d = rng.uniform(-6, 6, 200)
     xy = ellipse_road.point(s, d)
     s2, d2 = ellipse_road.project(xy[:, 0], xy[:, 1])
-    assert np.allclose(ellipse_road.ds_between(s, s2), 0, atol=0.05)
-    assert np.allclose(d, d2, atol=0.05)
+    # Chords of 1 m on a 75 m radius: s is exact to ~d * ds / (2 R) = 0.04 m at d = 6 m.
+    assert np.allclose(ellipse_road.ds_between(s, s2), 0, atol=0.08)
+    assert np.allclose(d, d2, atol=0.02)
 
 
 def test_single_point_projection_agrees_and_follows_a_stale_hint(ellipse_road: Road) -> None:
     for s, d in [(10.0, 1.5), (500.0, -3.0), (ellipse_road.length_m - 2.0, 5.0)]:
         x, y = ellipse_road.point(s, d)
         s1, d1 = ellipse_road.project_one(float(x), float(y), s - 25.0)
-        assert abs(float(ellipse_road.ds_between(s, s1))) < 0.05
-        assert d1 == pytest.approx(d, abs=0.05)
+        assert abs(float(ellipse_road.ds_between(s, s1))) < 0.08
+        assert d1 == pytest.approx(d, abs=0.02)
 
 
 def test_lanes_curvature_and_borders(ellipse_road: Road) -> None:

@@ -33,6 +33,8 @@ class AutopilotParams:
     overtake_gap_m: float = 45.0  # m, a slower car this close ahead triggers a lane change
     change_cooldown_s: float = 5.0  # s between lane changes: no weaving
     zigzag_amplitude_m: float = 0.0  # m, lateral wander around the lane centre (collection)
+    lane_hop_period_s: float = 0.0  # s; > 0: move to another free lane this often (collection)
+    lane_end_lookahead_m: float = 120.0  # m; a lane that ends within this leaves it for the next
     zigzag_period_s: float = 8.0  # s, mean period of the wander (three incommensurate sines)
     decel_per_brake: float = 9.0  # m/s^2 per unit brake, to map a deceleration onto the pedal
     accel_gain: float = 0.5  # pedal per m/s^2 of wanted acceleration
@@ -46,6 +48,7 @@ class AutopilotState:
     lane_changes: int
     phases: tuple[float, float, float]  # zigzag sine phases (rad), fixed per run
     d_ref_m: float  # current lateral target (slews to the target lane's centre)
+    target_centre_m: float  # d of the target lane's centre when last seen
 
 
 def _lane_centre(obs: Observation, s: float, lane: int) -> float:
@@ -97,7 +100,9 @@ class Autopilot:
         host = obs.snapshot.host
         lane = int(obs.road.lane_of(host.s_m, host.d_m))
         phases = tuple(np.random.default_rng(self.seed).uniform(0, 2 * math.pi, 3).tolist())
-        return AutopilotState(max(lane, 0), -1e9, 0, phases, host.d_m)
+        lane = max(lane, 0)
+        centre = _lane_centre(obs, host.s_m, lane)
+        return AutopilotState(lane, -1e9, 0, phases, host.d_m, centre)
 
     def _wander(self, t: float, st: AutopilotState) -> float:
         p = self.p
@@ -113,8 +118,21 @@ class Autopilot:
         p, road, car = self.p, obs.road, obs.car
         host = obs.snapshot.host
         v = max(0.0, car.speed_mps)
-        lanes = int(road.lane_count[int(road.index(host.s_m))])
-        st = replace(st, target_lane=min(st.target_lane, lanes - 1))
+        offsets, widths = road.lanes_at(host.s_m)
+        lanes = len(offsets)
+        # Follow the lane by its position, not its index: SUMO renumbers the lanes where one is
+        # added on the right.
+        lane = int(np.argmin(np.abs(offsets - st.target_centre_m)))
+        ahead = road.lanes_at(host.s_m + p.lane_end_lookahead_m)[0]
+        going_on = float(ahead[np.argmin(np.abs(ahead - offsets[lane]))])
+        if abs(going_on - offsets[lane]) > 0.5 * widths[lane]:
+            # This lane ends ahead (an acceleration lane): move towards the lanes that go on.
+            nearer = int(np.argmin(np.abs(offsets - going_on)))
+            step_to = lane + (1 if nearer > lane else -1)
+            if _lane_free(obs, host, step_to, p):
+                lane = step_to
+                st = replace(st, last_change_t_s=obs.t_s, lane_changes=st.lane_changes + 1)
+        st = replace(st, target_lane=lane, target_centre_m=float(offsets[lane]))
         # --- lane choice: overtake a slower car on the left, else on the right.
         width = road.lanes_at(host.s_m)[1][st.target_lane]
         centre = _lane_centre(obs, host.s_m, st.target_lane)
@@ -130,11 +148,27 @@ class Autopilot:
                 if _lane_free(obs, host, lane, p):
                     st = replace(
                         st,
+                        target_centre_m=float(offsets[lane]),
                         target_lane=lane,
                         last_change_t_s=obs.t_s,
                         lane_changes=st.lane_changes + 1,
                     )
                     break
+        if p.lane_hop_period_s > 0 and obs.t_s - st.last_change_t_s > p.lane_hop_period_s:
+            # Data collection: visit every lane, in a seeded pseudo-random order.
+            hop = int(obs.t_s / p.lane_hop_period_s)
+            step = 1 + int(abs(math.sin(hop * 12.9898 + st.phases[0])) * 43758.5453) % (
+                lanes - 1 or 1
+            )
+            lane = (st.target_lane + step) % lanes
+            if lane != st.target_lane and _lane_free(obs, host, lane, p):
+                st = replace(
+                    st,
+                    target_lane=lane,
+                    target_centre_m=float(offsets[lane]),
+                    last_change_t_s=obs.t_s,
+                    lane_changes=st.lane_changes + 1,
+                )
         # --- steering: Stanley on a lateral target that slews towards the target lane's
         # centre (plus wander), with the road's curvature as feed-forward.
         centre_now = _lane_centre(obs, host.s_m, st.target_lane)

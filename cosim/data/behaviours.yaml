@@ -69,7 +69,7 @@ leader:
   sigma: 0.8
   maxSpeed: 6.0
   speedDev: 0.0
-  lcSigma: 1.0
+  lcSigma: 0.7
   lcSpeedGain: 0.0
   lcStrategic: 0.0
   lcKeepRight: 0.0
