@@ -33,7 +33,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     metrics = run(cfg, out)
     col, dmg = metrics["collisions"], metrics["damage"]
     print(
-        f"{out}: {metrics['status']} · {metrics['laps']:.2f} laps in {metrics['sim_time_s']:.0f} s "
+        f"{out}: {metrics['status']} · {metrics['laps']:.2f} laps "
+        f"({metrics['host_distance_m']:.0f} m) in {metrics['sim_time_s']:.0f} s "
         f"· mean {metrics['mean_speed_kmh']:.1f} km/h · contacts {col['total']} "
         f"(host {col['host']}) · damage host {dmg['host']:g} agents {dmg['agents']:g} "
         f"· {metrics['steps_per_s']:.0f} steps/s"
@@ -77,6 +78,45 @@ def cmd_config_reference(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from cosim.configio import ConfigError
+    from cosim.sweep import load_sweep, run_sweep
+
+    if args.address and args.backend != "ray":
+        raise ConfigError("--address: only with --backend ray")
+    sweep = load_sweep(args.sweep, args.set or [])
+    if args.dry_run:
+        for point in sweep.points:
+            print(point.name)
+        return 0
+    if not args.out:
+        raise ConfigError("--out: required (the sweep folder), unless --dry-run")
+    summary = run_sweep(
+        sweep,
+        args.out,
+        workers=args.workers,
+        backend=args.backend,
+        address=args.address,
+        retry_failed=args.retry_failed,
+        progress=not args.no_progress,
+    )
+    print(
+        f"{args.out}: {summary.total} points · {summary.ok} ok · {summary.failed} failed "
+        f"· {summary.ran} run now · {Path(args.out) / 'results.csv'}"
+    )
+    return 0 if summary.ok == summary.total else 1
+
+
+def cmd_plot(args: argparse.Namespace) -> int:
+    from cosim.plots import plot_path
+
+    for path in plot_path(
+        args.path, x=args.x, y=args.y, group=args.group, spread=args.spread, svg=args.svg
+    ):
+        print(path)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="cosim", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -102,6 +142,34 @@ def build_parser() -> argparse.ArgumentParser:
     p = conf.add_parser("reference", help="print (or write) the reference of every key")
     p.add_argument("--out")
     p.set_defaults(func=cmd_config_reference)
+
+    p = sub.add_parser("sweep", help="run every point of a sweep file (resumable)")
+    p.add_argument("sweep", help="sweep YAML: base, set, grid (see cosim/sweep_spec.py)")
+    p.add_argument("--out", help="sweep folder: runs/<point>/, results.csv (required to run)")
+    p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE", help="add to `set`")
+    p.add_argument("--workers", type=int, help="points at a time (default: the CPU count)")
+    p.add_argument("--backend", choices=("local", "ray"), default="local")
+    p.add_argument("--address", help="Ray cluster address (default: a local Ray instance)")
+    p.add_argument("--retry-failed", action="store_true", help="run failed points again")
+    p.add_argument("--dry-run", action="store_true", help="check the sweep, list its points")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_sweep)
+
+    p = sub.add_parser("plot", help="figures of results.csv, a loss.csv or an smae.json")
+    p.add_argument("path", help="a sweep's results.csv (or its folder), loss.csv, smae.json")
+    p.add_argument("--x", help="results.csv: the x column (default agents.count)")
+    p.add_argument("--y", nargs="+", metavar="METRIC", help="results.csv: one panel each")
+    p.add_argument(
+        "--group", nargs="*", metavar="KEY",
+        help="results.csv: one line per combination (default network, controller.kind; "
+        "none given: one line)",
+    )  # fmt: skip
+    p.add_argument(
+        "--spread", choices=("minmax", "sd", "none"), default="minmax",
+        help="results.csv: the band around each mean (default min-max over the rest)",
+    )  # fmt: skip
+    p.add_argument("--svg", action="store_true", help="also write SVG")
+    p.set_defaults(func=cmd_plot)
     return parser
 
 

@@ -1,0 +1,107 @@
+"""`cosim plot`: a sweep's results.csv (hand-written here: no SUMO), a loss.csv, an smae.json."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+
+from cosim.cli import main
+from cosim.plots import plot_path
+
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+HEADER = [
+    "agents.count", "network", "controller.kind", "seed", "status", "collisions_total",
+    "collisions_host", "damage_host", "damage_agents", "laps", "mean_speed_kmh", "wall_time_s",
+    "point", "error",
+]  # fmt: skip
+
+
+def _results(folder: Path) -> Path:
+    """2 networks x 2 controllers x 3 densities x 2 seeds; one point failed, one pending."""
+    path = folder / "results.csv"
+    with open(path, "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(HEADER)
+        for n in (0, 10, 20):
+            for net in ("test", "test_4lane"):
+                for kind in ("a1a8", "deepdriving"):
+                    for seed in (0, 1):
+                        hits = 0 if kind == "a1a8" else n // 10 + seed
+                        row = [n, net, kind, seed, "ok", 2 * hits, hits, 40.0 * hits,
+                               60.0 * hits, 1.0, 60.0 - n / 10, 30.0, f"p{n}{net}{kind}{seed}", ""]
+                        if (n, net, kind, seed) == (20, "test", "a1a8", 1):
+                            row[4:12] = ["failed", *[""] * 7]
+                        if (n, net, kind, seed) == (20, "test", "deepdriving", 1):
+                            row[4:12] = ["pending", *[""] * 7]
+                        writer.writerow(row)
+    return path
+
+
+def _is_png(path: Path) -> bool:
+    return path.is_file() and path.read_bytes()[:8] == PNG_MAGIC and path.stat().st_size > 5000
+
+
+def test_default_figures_of_results_csv(tmp_path, capsys) -> None:
+    results = _results(tmp_path)
+    assert main(["plot", str(results)]) == 0
+    assert _is_png(tmp_path / "damage.png") and _is_png(tmp_path / "contacts.png")
+    printed = capsys.readouterr().out.split()
+    assert printed == [str(tmp_path / "damage.png"), str(tmp_path / "contacts.png")]
+
+
+def test_options_choose_axes_grouping_and_svg(tmp_path) -> None:
+    _results(tmp_path)
+    out = plot_path(tmp_path, y=["mean_speed_kmh"], group=["controller.kind"], spread="sd",
+                    svg=True)  # fmt: skip
+    assert [p.name for p in out] == ["mean_speed_kmh_vs_agents.count.png",
+                                     "mean_speed_kmh_vs_agents.count.svg"]  # fmt: skip
+    assert _is_png(out[0]) and out[1].read_text().lstrip().startswith("<?xml")
+    out = plot_path(tmp_path / "results.csv", x="network", y=["damage_host"], group=[])
+    assert _is_png(out[0])
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--x", "agents.cnt"], "--x agents.cnt: no such column"),
+        (["--y", "damage"], "--y damage: no such column"),
+        (["--group", "controller"], "--group controller: no such column"),
+    ],
+)
+def test_bad_columns_are_one_line_exit_2(tmp_path, capsys, args, message) -> None:
+    results = _results(tmp_path)
+    assert main(["plot", str(results), *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and len(err.splitlines()) == 1
+
+
+def test_unknown_file_kind_exit_2(tmp_path, capsys) -> None:
+    (tmp_path / "other.csv").write_text("a,b\n1,2\n")
+    assert main(["plot", str(tmp_path / "other.csv")]) == 2
+    assert main(["plot", str(tmp_path / "missing.csv")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert "neither a sweep's results.csv" in err[0] and "no such file" in err[1]
+
+
+def test_smae_json_beside_table_1(tmp_path) -> None:
+    result = {"angle": 0.02, "to_middle": 0.3, "d1": 5.0, "d2": 4.0, "d3": None,
+              "model": "compact", "frames": 300, "dataset": "data/test"}  # fmt: skip
+    (tmp_path / "smae.json").write_text(json.dumps(result))
+    assert main(["plot", str(tmp_path / "smae.json")]) == 0
+    assert _is_png(tmp_path / "smae.png")
+
+
+def test_loss_csv_curves(tmp_path) -> None:
+    path = tmp_path / "loss.csv"
+    with open(path, "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["iteration", "phase", "loss", "loss_total", "mae_angle", "mae_to_middle",
+                         "lr", "wall_s"])  # fmt: skip
+        for i in range(1, 45):
+            phase = "scratch" if i <= 33 else "finetune"
+            writer.writerow([10 * i, phase, 1 / i, 1.1 / i, 0.5 / i, 0.9 / i, 0.01, i])
+    assert main(["plot", str(path)]) == 0
+    assert _is_png(tmp_path / "loss.png")
