@@ -1,0 +1,400 @@
+"""The Host's front camera: a pure function (Snapshot, Road, CameraConfig, Appearance) -> BGR image.
+
+Frames. Host frame: x forward, y left, z up, origin on the ground under the car's centre. Camera
+frame (OpenCV): x right, y down, z along the optical axis; the camera sits at (mount_x_m,
+mount_y_m, height_m) in the host frame, pitched down by pitch_deg and rolled by roll_deg (positive
+= right side down). A host-frame point p projects to pixel (u, v) by
+
+    [X, Y, Z] = R (p - t),   u = f X / Z + (W - 1) / 2,   v = f Y / Z + (H - 1) / 2,
+    f = (W / 2) / tan(hfov / 2)   (square pixels; (0, 0) is the centre of the top-left pixel).
+
+The ground plane z = 0 maps to the image by the homography K [r1 r2 -R t]. A frame is: sky
+gradient, then the ground raster (cosim.birdseye) warped in under the horizon, then the
+vehicles as shaded boxes, far to near, then the appearance's image effects.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, field
+
+import cv2
+import numpy as np
+
+from cosim.appearance import Appearance
+from cosim.birdseye import SHIFT, RasterConfig, RasterSpec, draw_ground, perspective_raster
+from cosim.road import Road
+from cosim.state import Snapshot
+
+DEFAULT_APPEARANCE = Appearance()
+_HAZE_START_M = 40.0  # m, the ground and cars are untouched by haze closer than this
+
+
+@dataclass(frozen=True)
+class CameraConfig:
+    width_px: int = 280  # px, the paper's TORCS frame (280x210)
+    height_px: int = 210  # px
+    hfov_deg: float = 60.0  # deg, horizontal field of view
+    height_m: float = 1.5  # m above the ground: a roof camera
+    pitch_deg: float = 5.0  # deg down: horizon at ~40 % of the height, more road in view
+    roll_deg: float = 0.0  # deg, positive = right side down
+    mount_x_m: float = 0.5  # m ahead of the car's centre (front of the roof)
+    mount_y_m: float = 0.0  # m left of the centreline
+    near_m: float = 0.3  # m, near clipping plane for the vehicle boxes
+    vehicle_range_m: float = 250.0  # m, farther cars are culled (a 2 m car is < 2 px there)
+    raster: RasterConfig = field(default_factory=RasterConfig)  # ground raster quality
+
+    def __post_init__(self) -> None:
+        if self.width_px < 8 or self.height_px < 8:
+            raise ValueError(f"camera image too small: {self.width_px}x{self.height_px}")
+        if not 1.0 <= self.hfov_deg <= 170.0:
+            raise ValueError(f"hfov_deg must lie in [1, 170], got {self.hfov_deg}")
+        if self.height_m <= 0:
+            raise ValueError(f"height_m must be > 0, got {self.height_m}")
+
+    @property
+    def focal_px(self) -> float:
+        return self.width_px / 2 / math.tan(math.radians(self.hfov_deg) / 2)
+
+
+@dataclass(frozen=True, eq=False)
+class CameraModel:
+    K: np.ndarray  # (3, 3) intrinsics
+    R: np.ndarray  # (3, 3) host frame -> camera frame rotation
+    t: np.ndarray  # (3,) camera centre in the host frame, metres
+    H_ground: np.ndarray  # (3, 3) host ground (x, y, 1) -> image (u, v, 1)
+    horizon: np.ndarray  # (3,) image line l with l . (u, v, 1) > 0 on the ground side
+
+
+def camera_model(
+    camera: CameraConfig, pitch_jitter_deg: float = 0.0, roll_jitter_deg: float = 0.0,
+    height_jitter_m: float = 0.0,
+) -> CameraModel:
+    """Intrinsics, extrinsics and ground homography of the (jittered) camera."""
+    f = camera.focal_px
+    K = np.array([[f, 0, (camera.width_px - 1) / 2], [0, f, (camera.height_px - 1) / 2], [0, 0, 1]])
+    th = math.radians(camera.pitch_deg + pitch_jitter_deg)
+    ro = math.radians(camera.roll_deg + roll_jitter_deg)
+    fwd = np.array([math.cos(th), 0.0, -math.sin(th)])
+    right = np.array([0.0, -1.0, 0.0])
+    down = np.cross(fwd, right)
+    cr, sr = math.cos(ro), math.sin(ro)
+    right, down = right * cr + down * sr, down * cr - right * sr
+    R = np.stack([right, down, fwd])
+    t = np.array([camera.mount_x_m, camera.mount_y_m, camera.height_m + height_jitter_m])
+    H = K @ np.column_stack([R[:, 0], R[:, 1], -R @ t])
+    line = np.linalg.inv(H).T @ np.array([0.0, 0.0, 1.0])
+    bottom = np.array([(camera.width_px - 1) / 2, camera.height_px - 1.0, 1.0])
+    if line @ bottom < 0:
+        line = -line
+    return CameraModel(K=K, R=R, t=t, H_ground=H, horizon=line)
+
+
+@dataclass(frozen=True, eq=False)
+class _Plan:
+    """Everything about a frame that depends on the camera pose and size only."""
+
+    model: CameraModel
+    spec: RasterSpec
+    warp: np.ndarray  # (3, 3) raster -> image rows [row0, H)
+    row0: int  # first image row the ground can reach
+    sky_band: slice  # rows crossed by the (tilted) horizon: [row0, row1)
+    sky_mask: np.ndarray  # (rows of sky_band, W, 1) True above the horizon
+    far_dist_m: np.ndarray  # (rows, W) ground distance, rows from row0 on beyond haze start
+
+
+@functools.lru_cache(maxsize=16)
+def _plan(camera: CameraConfig, pitch_j: float, roll_j: float, height_j: float) -> _Plan:
+    model = camera_model(camera, pitch_j, roll_j, height_j)
+    w_px, h_px = camera.width_px, camera.height_px
+    spec = perspective_raster(
+        model.H_ground, (w_px, h_px), camera.focal_px, float(model.t[0]), float(model.t[2]),
+        camera.raster,
+    )
+    l0, l1, l2 = model.horizon
+    rows_at_edges = [-(l0 * u + l2) / l1 for u in (-0.5, w_px - 0.5)] if abs(l1) > 1e-12 else [0]
+    row0 = int(np.clip(math.floor(min(rows_at_edges)), 0, h_px))
+    row1 = int(np.clip(math.ceil(max(rows_at_edges)) + 1, row0, h_px))
+    vv, uu = np.mgrid[row0:row1, 0:w_px]
+    sky_mask = (l0 * uu + l1 * vv + l2 <= 0)[..., None]
+    shift = np.array([[1.0, 0, 0], [0, 1.0, -row0], [0, 0, 1.0]])
+    warp = shift @ model.H_ground @ np.linalg.inv(spec.G)
+    # Haze needs distances only where the ground is far: find those rows on the image edges
+    # and centre (the nearest ground of a row lies on one of them), then map just those rows.
+    edges = _ground_dist(model, np.arange(row0, h_px), np.array([0.0, (w_px - 1) / 2, w_px - 1]))
+    far_rows = int(np.count_nonzero(edges.max(axis=1) > _HAZE_START_M))
+    far = _ground_dist(model, np.arange(row0, row0 + far_rows), np.arange(w_px, dtype=float))
+    return _Plan(model, spec, warp, row0, slice(row0, row1), sky_mask, far)
+
+
+def _ground_dist(model: CameraModel, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+    """Camera-to-ground distance (len(rows), len(cols)) of pixels; inf above the horizon."""
+    hi = np.linalg.inv(model.H_ground)
+    u, v = cols[None, :], rows.astype(float)[:, None]
+    gx, gy, gw = (hi[k, 0] * u + hi[k, 1] * v + hi[k, 2] for k in range(3))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        dist = np.hypot(np.hypot(gx / gw - model.t[0], gy / gw - model.t[1]), model.t[2])
+    return np.where(gw > 0, dist, np.inf)
+
+
+@dataclass(frozen=True, eq=False)
+class _Look:
+    sky: np.ndarray  # (row1, W, 3) sky gradient (what shows above the horizon)
+    grass: np.ndarray  # (rows, cols, 3) empty raster
+    haze_rows: slice  # image rows where the ground is hazed
+    haze_img: np.ndarray  # (rows, W, 3) the horizon colour
+    haze_w: np.ndarray  # (rows, W) float32 weight of the horizon colour
+    keep_w: np.ndarray  # 1 - haze_w
+
+
+@functools.lru_cache(maxsize=16)
+def _look(plan: _Plan, app: Appearance, width: int, height: int) -> _Look:
+    l0, l1, l2 = plan.model.horizon
+    v_h = -(l0 * (width - 1) / 2 + l2) / l1 if abs(l1) > 1e-12 else 0.0
+    rows = plan.sky_band.stop if plan.row0 < height else height
+    v = np.arange(rows, dtype=float)
+    t = np.clip((v_h - v) / max(0.6 * height, 1.0), 0.0, 1.0) ** 0.8
+    top, hor = np.array(app.sky_top_bgr, float), np.array(app.sky_horizon_bgr, float)
+    col = np.rint(hor[None] * (1 - t[:, None]) + top[None] * t[:, None]).astype(np.uint8)
+    sky = cv2.resize(col[:, None, :], (width, rows), interpolation=cv2.INTER_NEAREST)
+    sky = sky.reshape(rows, width, 3)  # (resize drops a unit height axis)
+    grass = np.empty((*plan.spec.shape, 3), np.uint8)
+    cv2.rectangle(grass, (0, 0), (grass.shape[1], grass.shape[0]), app.grass_bgr, -1)
+    alpha = _haze_alpha(plan.far_dist_m, app).astype(np.float32)
+    n = int(np.count_nonzero(alpha.max(axis=1, initial=0.0) > 0.004))  # far rows come first
+    haze_w = np.ascontiguousarray(alpha[:n])
+    haze_img = np.empty((n, width, 3), np.uint8)
+    if n:
+        cv2.rectangle(haze_img, (0, 0), (width, n), app.sky_horizon_bgr, -1)
+    return _Look(sky, grass, slice(plan.row0, plan.row0 + n), haze_img, haze_w,
+                 np.ascontiguousarray(1.0 - haze_w))
+
+
+def _haze_alpha(dist_m: np.ndarray, app: Appearance) -> np.ndarray:
+    """Share of the horizon colour in what lies dist_m from the camera."""
+    far = np.maximum(np.minimum(dist_m, 1e9) - _HAZE_START_M, 0.0)
+    return app.haze * -np.expm1(-far / app.haze_distance_m)
+
+
+def render(
+    snapshot: Snapshot, road: Road, camera: CameraConfig, appearance: Appearance | None = None
+) -> np.ndarray:
+    """The Host camera's image of the scene: uint8 (height_px, width_px, 3), BGR."""
+    host = snapshot.host
+    if host is None:
+        raise ValueError("render needs a snapshot with a Host")
+    app = DEFAULT_APPEARANCE if appearance is None else appearance
+    w_px, h_px = camera.width_px, camera.height_px
+    plan = _plan(camera, app.pitch_jitter_deg, app.roll_jitter_deg, app.height_jitter_m)
+    look = _look(plan, app, w_px, h_px)
+    img = np.empty((h_px, w_px, 3), np.uint8)
+    img[: len(look.sky)] = look.sky
+    raster = look.grass.copy()
+    draw_ground(raster, road, host, plan.spec, app, camera.raster)
+    if plan.row0 < h_px:
+        cv2.warpPerspective(
+            raster, plan.warp, (w_px, h_px - plan.row0), dst=img[plan.row0 :],
+            flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE,
+        )
+        if len(look.haze_w):
+            far = img[look.haze_rows]
+            cv2.blendLinear(far, look.haze_img, look.keep_w, look.haze_w, dst=far)
+        band = plan.sky_band
+        np.copyto(img[band], look.sky[band], where=plan.sky_mask)
+    if snapshot.agents:
+        _draw_vehicles(img, snapshot, plan.model, camera, app)
+    if app.has_post_effects:
+        img = _post(img, app, snapshot.step)
+    return img
+
+
+def _post(img: np.ndarray, app: Appearance, step: int) -> np.ndarray:
+    """Brightness, blur and sensor noise; the noise is a crop of a fixed Gaussian tile at an
+    offset drawn from (noise_seed, step), so it is deterministic and fresh each frame."""
+    if app.gain != 1.0 or app.bias != 0.0:
+        table = np.clip(np.rint(np.arange(256) * app.gain + app.bias), 0, 255).astype(np.uint8)
+        cv2.LUT(img, table, dst=img)
+    if app.blur_sigma_px > 0:
+        k = 2 * math.ceil(2 * app.blur_sigma_px) + 1
+        img = cv2.GaussianBlur(img, (k, k), app.blur_sigma_px)
+    if app.noise_sigma > 0:
+        h, w = img.shape[:2]
+        tile = _noise_tile(h, w)
+        rng = np.random.default_rng((app.noise_seed, step))
+        dy, dx = int(rng.integers(0, h)), int(rng.integers(0, w))
+        crop = tile[dy : dy + h, dx : dx + w]
+        img = cv2.addWeighted(img, 1.0, crop, app.noise_sigma / _NOISE_UNIT, 0.0, dtype=cv2.CV_8U)
+    return img
+
+
+_NOISE_UNIT = 32.0  # the tile stores N(0, 1) * 32 as int8 (clipped at 4 sigma)
+
+
+@functools.lru_cache(maxsize=4)
+def _noise_tile(height: int, width: int) -> np.ndarray:
+    g = np.random.default_rng(0x5EED).standard_normal((2 * height, 2 * width, 3))
+    return np.clip(np.rint(g * _NOISE_UNIT), -127, 127).astype(np.int8)
+
+
+# ---------------------------------------------------------------------- vehicles
+# Box corners in the car's frame, as fractions of (length, width, height): bit 2 = front (+x),
+# bit 1 = left (+y), bit 0 = top.
+_BOX = [[(i >> 2) - 0.5, ((i >> 1) & 1) - 0.5, i & 1] for i in range(8)]
+
+
+def _rect(axis: int, at: float, lo: tuple[float, float], hi: tuple[float, float]) -> list:
+    """Corner cycle of a rectangle on the box face `axis` = at (fractions, as in _BOX)."""
+    (a0, b0), (a1, b1) = lo, hi
+    pts = [(a0, b0), (a0, b1), (a1, b1), (a1, b0)]
+    return [[at, u, v] if axis == 0 else [u, at, v] for u, v in pts]
+
+
+_GLASS_Z = (0.6, 0.9)  # window band, fraction of the height
+_DETAILS = (
+    _rect(0, -0.5, (-0.4, _GLASS_Z[0]), (0.4, _GLASS_Z[1]))  # rear window
+    + _rect(0, 0.5, (-0.4, _GLASS_Z[0]), (0.4, _GLASS_Z[1]))  # windscreen
+    + _rect(1, -0.5, (-0.38, _GLASS_Z[0]), (0.3, _GLASS_Z[1]))  # right side windows
+    + _rect(1, 0.5, (-0.38, _GLASS_Z[0]), (0.3, _GLASS_Z[1]))  # left side windows
+    + _rect(0, -0.5, (-0.46, 0.42), (-0.3, 0.52))  # rear lights
+    + _rect(0, -0.5, (0.3, 0.42), (0.46, 0.52))
+)
+_CORNERS = np.array(_BOX + _DETAILS, dtype=float)
+_CORNERS4 = np.column_stack([_CORNERS, np.ones(len(_CORNERS))])  # homogeneous fractions
+# Polygons as corner cycles: the box's rear (-x), right (-y), front (+x), left (+y) and roof
+# faces (the bottom is never seen), then the details drawn over them.
+_FACES = np.array(
+    [[0, 1, 3, 2], [0, 4, 5, 1], [4, 6, 7, 5], [2, 3, 7, 6], [1, 5, 7, 3]]
+    + [list(range(8 + 4 * k, 12 + 4 * k)) for k in range(len(_DETAILS) // 4)]
+)
+_PARENT = np.array([0, 1, 2, 3, 4, 0, 2, 1, 3, 0, 0])  # box face each polygon lies on
+_SHADE = np.array([0, 1, 0, 1, 2, 0, 0, 1, 1, 0, 0])  # Appearance.vehicle_shading entry used
+# Box faces anti-aliased (their edges carry a far car's size), details aliased (cheaper).
+_LINE = np.where(np.arange(len(_FACES)) < 5, cv2.LINE_AA, cv2.LINE_8)
+_GLASS_BGR = (52.0, 44.0, 38.0)  # tinted glass
+_LIGHT_BGR = (30.0, 30.0, 170.0)  # unlit rear lights
+
+
+@functools.lru_cache(maxsize=16)
+def _face_colours(app: Appearance) -> tuple[np.ndarray, np.ndarray]:
+    """(K0, K1): a polygon's colour is K0[face] + K1[face] * the car's body colour."""
+    shade = np.array(app.vehicle_shading)[_SHADE][:, None]
+    k1 = np.where(np.arange(len(_FACES)) < 5, 1.0, 0.0)[:, None] * shade
+    k0 = np.zeros((len(_FACES), 3))
+    k0[5:9], k0[9:] = _GLASS_BGR, _LIGHT_BGR
+    return k0 * shade, k1
+
+
+def _draw_vehicles(
+    img: np.ndarray, snapshot: Snapshot, model: CameraModel, camera: CameraConfig,
+    app: Appearance,
+) -> None:
+    """Agents as shaded boxes (rear/front, side and roof faces), painted far to near."""
+    host = snapshot.host
+    table = _colour_table(app)
+    a = np.array([(v.x_m, v.y_m, v.yaw_rad, v.length_m, v.width_m, *table[v.id])
+                  for v in snapshot.agents])
+    height = app.vehicle_height_m
+    # M: world (x, y, z, 1) -> camera frame, through the host frame.
+    c, s = math.cos(host.yaw_rad), math.sin(host.yaw_rad)
+    M = model.R @ np.array([[c, s, 0, -(c * host.x_m + s * host.y_m)],
+                            [-s, c, 0, s * host.x_m - c * host.y_m], [0, 0, 1, 0]])
+    M[:, 3] -= model.R @ model.t
+    # Each car's ground centre and length / width axes (rows of `axes`) in the camera frame.
+    cy, sy = np.cos(a[:, 2]), np.sin(a[:, 2])
+    rot = np.empty((len(a), 2, 2))  # world -> car frame rotation
+    rot[:, 0, 0], rot[:, 0, 1], rot[:, 1, 0], rot[:, 1, 1] = cy, sy, -sy, cy
+    base = a[:, :2] @ M[:, :2].T + M[:, 3]
+    axes = rot @ M[:, :2].T  # (n, 2, 3)
+    up = M[:, 2]
+    # Cull on the bounding sphere: behind the near plane, beyond range, or outside the frustum.
+    centre = base + up * (height / 2)
+    radius = 0.5 * np.sqrt((a[:, 3:5] ** 2).sum(axis=1) + height**2)
+    cos_h, sin_h = _half_fov(camera)
+    z = centre[:, 2]
+    keep = (z > camera.near_m - radius) & (z < camera.vehicle_range_m)
+    keep &= np.abs(centre[:, 0]) * cos_h - z * sin_h < radius
+    if not keep.all():
+        if not keep.any():
+            return
+        a, rot, base, axes, centre = a[keep], rot[keep], base[keep], axes[keep], centre[keep]
+    # Corner = fractions (fx, fy, fz, 1) @ [length * x axis; width * y axis; height * up; base].
+    frame = np.empty((len(a), 4, 3))
+    frame[:, :2] = axes * a[:, 3:5, None]
+    frame[:, 2], frame[:, 3] = height * up, base
+    # Visible faces: the camera's position in each car's frame (world xy, rotated by -yaw).
+    eye_w = np.array([host.x_m + c * model.t[0] - s * model.t[1],
+                      host.y_m + s * model.t[0] + c * model.t[1]])
+    eye = (rot @ (eye_w - a[:, :2])[:, :, None])[..., 0]
+    half = a[:, 3:5] / 2
+    roof = np.full((len(a), 1), model.t[2] > height)
+    vis = np.concatenate([eye < -half, eye > half, roof], axis=1)[:, _PARENT]
+    dist = np.sqrt((centre * centre).sum(axis=1))
+    # Details only where they span a few pixels: windows from 6 px of car width, lights 12 px.
+    width_px = model.K[0, 0] * a[:, 4] / np.maximum(dist, 1e-3)
+    vis[:, 5:9] &= (width_px > 6.0)[:, None]
+    vis[:, 9:] &= (width_px > 12.0)[:, None]
+    order = np.argsort(-dist)  # painter's algorithm: far cars first
+    car, face = np.nonzero(vis[order])
+    car = order[car]
+    k0, k1 = _face_colours(app)
+    colour = k0[face] + k1[face] * a[car, 5:8]
+    if app.haze > 0:  # fade towards the horizon colour with distance
+        alpha = app.haze * -np.expm1(-np.maximum(dist - _HAZE_START_M, 0) / app.haze_distance_m)
+        colour += alpha[car, None] * (np.array(app.sky_horizon_bgr) - colour)
+    fill = np.rint(colour).astype(np.int32).tolist()
+    K = model.K
+    uvw = _CORNERS4 @ (frame @ (K.T * [1 << SHIFT, 1 << SHIFT, 1]))  # (m, corners, 3)
+    if uvw[..., 2].min() >= camera.near_m:  # (the third row of K is 0 0 1: w is depth)
+        uv = cv2.convertPointsFromHomogeneous(uvw.reshape(-1, 1, 3).astype(np.float32))
+        fixed = np.rint(uv[:, 0]).astype(np.int32)
+        polys = fixed[car[:, None] * len(_CORNERS) + _FACES[face]]
+    else:  # some car reaches behind the near plane: clip its faces there
+        pc = _CORNERS4 @ frame  # camera frame
+        polys = [_clip_near(pc[k, _FACES[f]], K, camera.near_m) for k, f in zip(car, face)]
+    for poly, rgb, line in zip(polys, fill, _LINE[face].tolist()):
+        if poly is not None:
+            cv2.fillConvexPoly(img, poly, rgb, line, SHIFT)
+
+
+@functools.lru_cache(maxsize=16)
+def _half_fov(camera: CameraConfig) -> tuple[float, float]:
+    """cos and sin of the half horizontal field of view, widened by 3 % for roll jitter."""
+    half = math.atan((camera.width_px * 0.53 + 2) / camera.focal_px)
+    return math.cos(half), math.sin(half)
+
+
+class _ColourTable(dict):
+    """vehicle id -> base colour, filled on first sight (looked up per car and frame)."""
+
+    def __init__(self, app: Appearance) -> None:
+        super().__init__()
+        self.app = app
+
+    def __missing__(self, vehicle_id: str):
+        self[vehicle_id] = self.app.vehicle_colour(vehicle_id)
+        return self[vehicle_id]
+
+
+@functools.lru_cache(maxsize=16)
+def _colour_table(app: Appearance) -> _ColourTable:
+    return _ColourTable(app)
+
+def _clip_near(face: np.ndarray, K: np.ndarray, near_m: float) -> np.ndarray | None:
+    """A camera-frame face (4, 3) clipped to Z >= near_m and projected (fixed-point pixels)."""
+    inside = face[:, 2] >= near_m
+    if not inside.any():
+        return None
+    out = []
+    for i in range(len(face)):
+        p, q = face[i], face[(i + 1) % len(face)]
+        if inside[i]:
+            out.append(p)
+        if inside[i] != inside[(i + 1) % len(face)]:
+            out.append(p + (near_m - p[2]) / (q[2] - p[2]) * (q - p))
+    pts = np.array(out)
+    uv = pts[:, :2] / pts[:, 2:3] * [K[0, 0], K[1, 1]] + K[:2, 2]
+    return np.rint(uv * (1 << SHIFT)).astype(np.int32)
+
+
+__all__ = ["SHIFT", "CameraConfig", "CameraModel", "DEFAULT_APPEARANCE", "camera_model", "render"]
