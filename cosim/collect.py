@@ -1,0 +1,238 @@
+"""`cosim collect`: labelled camera frames from the paper's three driving scenarios.
+
+Each EPISODE is one run of the ground-truth driver (cosim.controller.autopilot) on one track in
+one scenario; every `frame_every` SUMO steps the Host's camera frame is rendered and labelled
+with the five paper indicators and DeepDriving's fourteen (cosim.affordance). Scenarios (the
+paper's Section IV):
+  zigzag   the Host weaves across every lane of an empty track (Angle, toMiddle);
+  follow   it follows closely a very slow, zigzagging car (short D);
+  traffic  it drives normally among up to 20 Agents of varied behaviours.
+Episodes are flushed as whole shards and listed in `episodes.json`, so a killed collection
+resumes at the first unfinished episode; the manifest is written last.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from tqdm import tqdm
+
+from cosim import affordance
+from cosim.appearance import Appearance, random_appearance
+from cosim.config import RunConfig, config_from_dict
+from cosim.configio import build, load_yaml, param, to_dict
+from cosim.experiment import prepare, simulate
+from cosim.perception.dataset import DatasetWriter, shard_name
+from cosim.render import CameraConfig, render
+
+TRAINING_TRACKS = ("chicanes", "esses", "hairpins", "kidney", "oval", "right_angles", "sweepers")
+PROGRESS = "episodes.json"
+
+
+@dataclass(frozen=True)
+class ScenarioConfig:
+    runs_per_track: int = param(1, "episodes of this scenario on every track", min=0)
+    duration_s: float = param(120.0, "s of simulated driving per episode", min=1)
+    agents: int = param(0, "Agents on the road", min=0)
+    behaviours: dict[str, float] = param({"normal": 1.0}, "Agent profile shares")
+    lead_gap_m: float | None = param(None, "m: a lead car starts this far ahead (follow)")
+    wander_m: float = param(0.5, "m, amplitude of the Host's lateral zigzag", min=0)
+    lane_hop_period_s: float = param(0.0, "s; > 0: the Host hops to another lane this often")
+    lane_change: bool = param(True, "the Host overtakes slower cars")
+    headway_s: float = param(1.2, "s, the Host's time gap to the car ahead", min=0.1)
+    max_speed_kmh: tuple[float, float] = param(
+        (50.0, 74.0), "km/h, each episode's Host speed cap is drawn from this range"
+    )
+
+
+DEFAULT_SCENARIOS = {
+    "zigzag": ScenarioConfig(runs_per_track=1, wander_m=1.5, lane_hop_period_s=8.0),
+    "follow": ScenarioConfig(
+        runs_per_track=1,
+        agents=1,
+        behaviours={"leader": 1.0},
+        lead_gap_m=12.0,
+        wander_m=0.6,
+        lane_change=False,
+        headway_s=0.6,
+    ),  # fmt: skip
+    "traffic": ScenarioConfig(
+        runs_per_track=2,
+        agents=20,
+        behaviours={"normal": 0.5, "aggressive": 0.2, "slow": 0.15, "zigzag": 0.15},
+    ),  # fmt: skip
+}
+
+
+@dataclass(frozen=True)
+class CollectConfig:
+    tracks: tuple[str, ...] = param(TRAINING_TRACKS, "networks to drive (track names or paths)")
+    scenarios: dict[str, ScenarioConfig] = param(DEFAULT_SCENARIOS, "name -> scenario")
+    frame_every: int = param(2, "SUMO steps between frames (1 = every 1/30 s)", min=1)
+    camera: CameraConfig = param(CameraConfig(width_px=140, height_px=105), "the Host camera")
+    randomise: bool = param(True, "a new random appearance per episode (training)")
+    appearance_period_s: float = param(
+        30.0, "s; with randomise, a fresh appearance this often within an episode", min=1
+    )
+    seed: int = param(0, "seeds every episode (episode k uses seed + k)", min=0)
+    shard_size: int = param(2000, "frames per shard file (episodes also end a shard)", min=1)
+
+
+def load_collect_config(path: str | Path | None, overrides=()) -> CollectConfig:
+    from cosim.configio import parse_override, set_path
+
+    data = load_yaml(path) if path else {}
+    for text in overrides:
+        key, value = parse_override(text)
+        data = set_path(data, key, value)
+    return build(CollectConfig, data)
+
+
+@dataclass(frozen=True)
+class Episode:
+    key: str  # "track/scenario/run"
+    track: str
+    scenario: str
+    run: RunConfig
+
+
+def episodes(cfg: CollectConfig) -> list[Episode]:
+    """Every episode of the collection, in order, each with its resolved run config."""
+    out: list[Episode] = []
+    for track in cfg.tracks:
+        for name, sc in cfg.scenarios.items():
+            for k in range(sc.runs_per_track):
+                seed = cfg.seed + len(out)
+                rng = np.random.default_rng(seed)
+                vmax = float(rng.uniform(*sc.max_speed_kmh))
+                run = config_from_dict(
+                    {
+                        "network": track,
+                        "duration_s": sc.duration_s,
+                        "seed": seed,
+                        "agents": {
+                            "count": sc.agents,
+                            "behaviours": sc.behaviours,
+                            "lead_gap_m": sc.lead_gap_m,
+                        },
+                        "host": {"max_speed_kmh": vmax, "start_s_m": float(rng.uniform(0, 2000))},
+                        "controller": {
+                            "kind": "autopilot",
+                            "autopilot": {
+                                "zigzag_amplitude_m": sc.wander_m,
+                                "lane_hop_period_s": sc.lane_hop_period_s,
+                                "lane_change": sc.lane_change,
+                                "headway_s": sc.headway_s,
+                            },
+                        },
+                        "output": {"plot": False},
+                    }
+                )
+                out.append(Episode(f"{Path(track).stem}/{name}/{k}", track, name, run))
+    return out
+
+
+class FrameRecorder:
+    """The run loop's recorder for collection: renders and labels every `every`-th step."""
+
+    def __init__(
+        self, writer: DatasetWriter, episode: Episode, cfg: CollectConfig, road, tmp: Path
+    ):
+        self.writer, self.episode, self.cfg, self.road, self.tmp = writer, episode, cfg, road, tmp
+        self.rng = np.random.default_rng(episode.run.seed)
+        self.appearance = random_appearance(self.rng) if cfg.randomise else None
+        self.next_look_s = cfg.appearance_period_s
+        self.steps = 0
+        self.frames = 0
+
+    def path(self, name: str) -> Path:
+        return self.tmp / name
+
+    def record(self, snap, car, command) -> None:
+        self.steps += 1
+        if snap.host is None or self.steps % self.cfg.frame_every:
+            return
+        if self.cfg.randomise and snap.t_s >= self.next_look_s:
+            self.appearance = random_appearance(self.rng)
+            self.next_look_s += self.cfg.appearance_period_s
+        image = render(snap, self.road, self.cfg.camera, self.appearance)
+        five, fourteen = affordance.ground_truth(snap, self.road)
+        self.writer.append(
+            image,
+            affordance.labels(five, fourteen),
+            track=Path(self.episode.track).stem,
+            scenario=self.episode.scenario,
+            t_s=snap.t_s,
+        )
+        self.frames += 1
+
+
+def _finished(out: Path) -> dict[str, Any]:
+    path = out / PROGRESS
+    return json.loads(path.read_text()) if path.is_file() else {"episodes": [], "shards": 0}
+
+
+def collect(cfg: CollectConfig, out: str | Path, *, progress: bool = True) -> Path:
+    """Collect (or resume collecting) the dataset of `cfg` into `out`; returns the folder."""
+    out = Path(out)
+    plan = episodes(cfg)
+    for ep in plan:  # every network, route and Agent count checked before any frame
+        prepare(ep.run)
+    done = _finished(out) if out.is_dir() else {"episodes": [], "shards": 0}
+    if out.is_dir():
+        # Drop shards of an episode that did not finish: the writer keeps whole shards only.
+        k = done["shards"]
+        while (out / shard_name(k)).is_file():
+            (out / shard_name(k)).unlink()
+            k += 1
+    appearance = (
+        {"randomised": True, "period_s": cfg.appearance_period_s}
+        if cfg.randomise
+        else to_dict(Appearance())
+    )
+    writer = DatasetWriter(
+        out,
+        height=cfg.camera.height_px,
+        width=cfg.camera.width_px,
+        shard_size=cfg.shard_size,
+        camera=to_dict(cfg.camera),
+        appearance=appearance,
+        seed=cfg.seed,
+        settings={"collect_config": to_dict(cfg), "episodes": [e.key for e in plan]},
+        resume=out.is_dir() and any(out.iterdir()),
+    )
+    todo = [ep for ep in plan if ep.key not in set(done["episodes"])]
+    bar = tqdm(total=len(plan), initial=len(plan) - len(todo), unit="episode",
+               disable=not progress, desc="collect")  # fmt: skip
+    t0, frames = time.perf_counter(), 0
+    for ep in todo:
+        scene = prepare(ep.run)
+        tmp = out / ".episode"
+        tmp.mkdir(exist_ok=True)
+        recorder = FrameRecorder(writer, ep, cfg, scene.road, tmp)
+        simulate(scene, recorder)
+        writer.flush()
+        frames += recorder.frames
+        shards = len(list(out.glob("frames_*.npy")))
+        done = {"episodes": [*done["episodes"], ep.key], "shards": shards}
+        _write_json(out / PROGRESS, done)
+        bar.update(1)
+        bar.set_postfix(frames=writer.count, fps=f"{frames / (time.perf_counter() - t0):.0f}")
+    bar.close()
+    writer.close()
+    return out
+
+
+def _write_json(path: Path, data: dict) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(data, indent=1))
+    tmp.replace(path)
+
+
+__all__ = ["CollectConfig", "ScenarioConfig", "collect", "episodes", "dataclasses"]

@@ -1,0 +1,19 @@
+# Training data for the shipped compact CNN: the paper's three scenarios on the seven training
+# tracks, appearance randomised per episode (and every 30 s). About 113,000 frames at 140x105.
+#   cosim collect experiments/collect_train.yaml --out data/train
+scenarios:
+  zigzag: {runs_per_track: 2, duration_s: 150, wander_m: 1.5, lane_hop_period_s: 8}
+  follow:
+    runs_per_track: 2
+    duration_s: 120
+    agents: 1
+    behaviours: {leader: 1}
+    lead_gap_m: 12
+    wander_m: 0.6
+    lane_change: false
+    headway_s: 0.6
+  traffic:
+    runs_per_track: 3
+    duration_s: 180
+    agents: 20
+    behaviours: {normal: 0.5, aggressive: 0.2, slow: 0.15, zigzag: 0.15}

@@ -1,0 +1,10 @@
+# The shipped CNN: the compact network on our collected training set (experiments/collect_train.yaml),
+# the paper's five indicators on 14 outputs, two-step training (scratch, then the last FC layers).
+#   cosim train experiments/train_compact.yaml --out runs/train_compact
+data: data/train
+model: compact
+indicator_set: paper5
+val_fraction: 0.03
+val_every_iters: 2000
+checkpoint_every_iters: 1000
+num_threads: 1

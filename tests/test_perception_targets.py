@@ -1,0 +1,118 @@
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from cosim.perception import targets as T
+
+
+def _in_range_labels(n: int, seed: int = 0) -> dict[str, np.ndarray]:
+    """Random physical labels inside every slot's representable interval."""
+    rng = np.random.default_rng(seed)
+    labels = {}
+    for set_name in T.INDICATOR_SETS:
+        for s in T.slots(set_name):
+            labels[s.name] = rng.uniform(s.lo, s.hi, n)
+    labels["fast"] = rng.integers(0, 2, n).astype(float)
+    return labels
+
+
+def test_slot_layout_and_maps() -> None:
+    assert T.indicator_names("deepdriving14") == T.DEEPDRIVING14_NAMES
+    assert [s.index for s in T.slots("deepdriving14")] == list(range(14))
+    assert {s.name: s.index for s in T.slots("paper5")} == {
+        "angle": 0,
+        "to_middle": 1,
+        "d1": 10,
+        "d2": 11,
+        "d3": 12,
+    }
+    enc = T.encode(
+        {
+            "angle": [0.0, -0.55],
+            "to_middle": [-7.0, 7.0],
+            "d1": [0.0, 75.0],
+            "d2": [95.0, 10.0],
+            "d3": [-3.0, 30.0],
+        },
+        "paper5",
+    )
+    np.testing.assert_allclose(enc[:, 0], [0.5, 0.0], atol=1e-6)
+    np.testing.assert_allclose(enc[:, 1], [0.1, 0.9], atol=1e-6)  # toMiddle: ±7 m -> 0.1/0.9
+    np.testing.assert_allclose(enc[:, 10], [0.12, 75 / 95 + 0.12], atol=1e-6)
+    np.testing.assert_allclose(enc[:, 11], [75 / 95 + 0.12, 10 / 95 + 0.12], atol=1e-6)  # capped
+    np.testing.assert_allclose(enc[:, 12], [0.12, 30 / 95 + 0.12], atol=1e-6)
+    masked = [k for k in range(14) if k not in (0, 1, 10, 11, 12)]
+    assert np.all(enc[:, masked] == T.MASKED_TARGET)
+    assert enc.dtype == np.float32 and enc.shape == (2, 14)
+    dd = T.encode(
+        {
+            "to_marking_l": [-7.0, -2.5],
+            **{n: [0.0, 0.0] for n in T.LABEL_NAMES if n != "to_marking_l"},
+        },
+        "deepdriving14",
+    )
+    np.testing.assert_allclose(dd[:, 1], [0.1, 0.9], atol=1e-4)
+    np.testing.assert_allclose(dd[:, 13], [0.2, 0.2], atol=1e-6)
+
+
+@pytest.mark.parametrize("set_name", ["paper5", "deepdriving14"])
+def test_encode_decode_round_trip(set_name: str) -> None:
+    labels = _in_range_labels(200)
+    back = T.decode(T.encode(labels, set_name), set_name)
+    assert set(back) == set(T.indicator_names(set_name))
+    for name, values in back.items():
+        np.testing.assert_allclose(values, labels[name], atol=1e-4, err_msg=name)
+    as_tensor = T.decode(torch.from_numpy(T.encode(labels, set_name)), set_name)
+    np.testing.assert_allclose(as_tensor["angle"], labels["angle"], atol=1e-5)
+
+
+def test_out_of_range_values_are_clipped() -> None:
+    labels = {"angle": [2.0], "to_middle": [-20.0], "d1": [120.0], "d2": [-1.0], "d3": [40.0]}
+    back = T.decode(T.encode(labels, "paper5"), "paper5")
+    np.testing.assert_allclose(back["angle"], [0.55], atol=1e-5)
+    np.testing.assert_allclose(back["to_middle"], [-8.75], atol=1e-4)
+    np.testing.assert_allclose([back["d1"][0], back["d2"][0]], [75.0, 0.0], atol=1e-4)
+    # Any sigmoid output decodes inside the label ranges.
+    dec = T.decode(np.array([[0.0] * 14, [1.0] * 14]), "paper5")
+    assert dec["d1"].max() <= 75.0 and dec["d1"].min() >= 0.0
+
+
+def test_encode_errors() -> None:
+    with pytest.raises(ValueError, match="to_middle"):
+        T.encode({"angle": [0.0], "d1": [1.0], "d2": [1.0], "d3": [1.0]}, "paper5")
+    with pytest.raises(ValueError, match="non-finite"):
+        T.encode({n: [np.nan] for n in T.PAPER5_NAMES}, "paper5")
+    with pytest.raises(ValueError, match="unknown indicator set"):
+        T.loss_mask("paper4")
+
+
+def test_masks_and_weights() -> None:
+    mask5 = np.zeros(14, np.float32)
+    mask5[[0, 1, 10, 11, 12]] = 1.0
+    np.testing.assert_array_equal(T.loss_mask("paper5"), mask5)
+    w5 = np.zeros(14, np.float32)
+    w5[[0, 10, 11, 12]] = 1.0
+    w5[1] = 9.0
+    np.testing.assert_array_equal(T.loss_weights("paper5"), w5)
+    np.testing.assert_array_equal(T.loss_mask("deepdriving14"), np.ones(14, np.float32))
+    np.testing.assert_array_equal(T.loss_weights("deepdriving14"), np.ones(14, np.float32))
+
+
+def test_masked_weighted_mae_hand_computed() -> None:
+    target = torch.full((2, 14), 0.5)
+    pred = target.clone()
+    pred[0, 0] += 0.1  # angle
+    pred[0, 1] -= 0.2  # toMiddle (x9)
+    pred[1, 11] += 0.3  # D2
+    pred[:, 5] += 0.4  # masked in paper5: must not count
+    # (0.1 + 9*0.2 + 0.3) / (2 frames * 13 weight) = 2.2 / 26
+    loss = T.masked_weighted_mae(pred, target, "paper5")
+    assert loss.item() == pytest.approx(2.2 / 26, rel=1e-5)
+    # deepdriving14: plain mean over 14 slots: (0.1 + 0.2 + 0.3 + 0.8) / 28
+    assert T.masked_weighted_mae(pred, target, "deepdriving14").item() == pytest.approx(
+        1.4 / 28, rel=1e-5
+    )
+    per_slot = T.per_slot_mae(pred, target)
+    assert per_slot[1].item() == pytest.approx(0.1) and per_slot[5].item() == pytest.approx(0.4)
