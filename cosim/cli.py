@@ -117,6 +117,47 @@ def cmd_plot(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_collect(args: argparse.Namespace) -> int:
+    from cosim.collect import collect, load_collect_config
+
+    cfg = load_collect_config(args.config, args.set or [])
+    out = collect(cfg, args.out, progress=not args.no_progress)
+    print(out)
+    return 0
+
+
+def _train_config(path: str, overrides: list[str]):
+    """A training YAML: `data:` (the dataset folder) plus TrainConfig keys."""
+    from cosim.configio import ConfigError, build, load_yaml, parse_override, set_path
+    from cosim.perception.train import TrainConfig
+
+    data = load_yaml(path)
+    for text in overrides:
+        key, value = parse_override(text)
+        data = set_path(data, key, value)
+    dataset = data.pop("data", None)
+    if not isinstance(dataset, str):
+        raise ConfigError(f"{path}: data: expected the dataset folder (a path)")
+    return build(TrainConfig, data), dataset
+
+
+def cmd_train(args: argparse.Namespace) -> int:
+    from cosim.perception.train import train
+
+    cfg, dataset = _train_config(args.config, args.set or [])
+    print(train(cfg, args.data or dataset, args.out))
+    return 0
+
+
+def cmd_eval(args: argparse.Namespace) -> int:
+    from cosim.perception.evaluate import evaluate
+
+    result = evaluate(args.checkpoint, args.data, args.out)
+    print(Path(args.out) / "smae.md")
+    print(", ".join(f"{k} {result[k]:.3f}" for k in ("angle", "to_middle", "d1", "d2", "d3")))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="cosim", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -170,6 +211,25 @@ def build_parser() -> argparse.ArgumentParser:
     )  # fmt: skip
     p.add_argument("--svg", action="store_true", help="also write SVG")
     p.set_defaults(func=cmd_plot)
+    p = sub.add_parser("collect", help="collect a labelled camera dataset")
+    p.add_argument("config", help="collection YAML (see cosim.collect.CollectConfig)")
+    p.add_argument("--out", required=True, help="dataset folder (resumes if it exists)")
+    p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE")
+    p.add_argument("--no-progress", action="store_true")
+    p.set_defaults(func=cmd_collect)
+
+    p = sub.add_parser("train", help="train a perception CNN (resumes from RUN)")
+    p.add_argument("config", help="training YAML: data + cosim.perception.train.TrainConfig keys")
+    p.add_argument("--out", required=True, help="training run folder")
+    p.add_argument("--data", help="dataset folder (overrides the config's data)")
+    p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE")
+    p.set_defaults(func=cmd_train)
+
+    p = sub.add_parser("eval", help="static MAE (sMAE) of a checkpoint on a dataset")
+    p.add_argument("checkpoint")
+    p.add_argument("--data", required=True, help="dataset folder (e.g. the test set)")
+    p.add_argument("--out", required=True, help="folder for smae.json and smae.md")
+    p.set_defaults(func=cmd_eval)
     return parser
 
 

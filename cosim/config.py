@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
+from cosim.affordance import IndicatorNoise
 from cosim.configio import (
     ConfigError,
     build,
@@ -21,7 +22,10 @@ from cosim.configio import (
     set_path,
     to_dict,
 )
+from cosim.controller.a1a8 import A1A8Params
 from cosim.controller.autopilot import AutopilotParams
+from cosim.controller.deepdriving import DeepDrivingParams
+from cosim.sensors import SensorNoise
 from cosim.vehicle import CarParams
 
 DEFAULT_MIX = {"normal": 0.5, "aggressive": 0.2, "slow": 0.1, "zigzag": 0.2}
@@ -43,6 +47,9 @@ class AgentsConfig:
         40.0, "m, no Agent starts this close behind the Host: it starts slower", min=0
     )
     clear_ahead_m: float = param(40.0, "m, no Agent starts this close ahead of the Host", min=0)
+    lead_gap_m: float | None = param(
+        None, "m; when set, the first Agent starts this far ahead of the Host, in its lane", min=1
+    )
 
 
 @dataclass(frozen=True)
@@ -57,9 +64,35 @@ class HostConfig:
 @dataclass(frozen=True)
 class ControllerConfig:
     kind: Literal["autopilot", "a1a8", "deepdriving"] = param(
-        "autopilot", "who drives the Host: ground-truth autopilot, the paper's A1-A8, DeepDriving"
+        "a1a8", "who drives the Host: the paper's A1-A8, DeepDriving, or the ground-truth autopilot"
     )
     autopilot: AutopilotParams = param(AutopilotParams(), "the ground-truth driver")
+    a1a8: A1A8Params = param(A1A8Params(), "the paper's controller (cosim.controller.a1a8)")
+    deepdriving: DeepDrivingParams = param(
+        DeepDrivingParams(), "Chen et al.'s controller (cosim.controller.deepdriving)"
+    )
+
+
+@dataclass(frozen=True)
+class PerceptionConfig:
+    kind: Literal["oracle", "cnn"] = param(
+        "oracle", "where the Host's indicators come from: ground truth, or a trained CNN"
+    )
+    noise: IndicatorNoise = param(
+        IndicatorNoise(), "Gaussian std per indicator added to the oracle's (physical units)"
+    )
+    checkpoint: str | None = param(None, "the CNN's checkpoint file (kind: cnn)")
+    rate_hz: float = param(
+        15.0, "Hz, new indicators this often, held in between (paper: CNN ~15 Hz)", min=0.1
+    )
+
+
+@dataclass(frozen=True)
+class SensorsConfig:
+    range_m: float = param(
+        60.0, "m along the road, the opponents sensor's range (paper: 60)", min=0
+    )
+    noise: SensorNoise = param(SensorNoise(), "Gaussian std per opponents reading (0: exact)")
 
 
 @dataclass(frozen=True)
@@ -95,6 +128,8 @@ class RunConfig:
     agents: AgentsConfig = param(AgentsConfig(), "the background traffic")
     host: HostConfig = param(HostConfig(), "the externally driven car")
     controller: ControllerConfig = param(ControllerConfig(), "the Host's driver")
+    perception: PerceptionConfig = param(PerceptionConfig(), "the Host's indicators")
+    sensors: SensorsConfig = param(SensorsConfig(), "the Host's opponents sensor")
     sumo: SumoConfig = param(SumoConfig(), "SUMO options beyond the fixed ones")
     output: OutputConfig = param(OutputConfig(), "what a run writes besides metrics.json")
 

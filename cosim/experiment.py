@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from cosim import vehicle
@@ -26,9 +26,10 @@ from cosim.controller.base import Observation
 from cosim.recording import Recorder, atomic_output
 from cosim.road import Road
 from cosim.routes import RouteError
+from cosim.sensors import opponents
 from cosim.state import HostCommand
 from cosim.tracks import resolve_network
-from cosim.traffic import assign_profiles, load_profiles, place_agents
+from cosim.traffic import AgentPlacement, assign_profiles, load_profiles, place_agents
 
 KMH_PER_MPS = 3.6  # km/h in one m/s
 LOST_MARGIN_M = 8.0  # the Host is lost once this far outside the carriageway
@@ -65,6 +66,11 @@ def prepare(cfg: RunConfig) -> Scene:
         raise ConfigError(f"host.start_lane: {lane} is not a lane here (0..{lanes - 1})")
     car = cfg.host.car
     host = HostSpec(car.length_m, car.width_m, start_s, lane)
+    lead = []
+    if cfg.agents.lead_gap_m is not None and names:
+        # A lead car in the Host's lane (data collection's "follow a slow car" scenario).
+        lead_s = float(road.wrap(start_s + cfg.agents.lead_gap_m))
+        lead = [AgentPlacement("agent0", names.pop(0), lead_s, lane)]
     agents = place_agents(
         road,
         names,
@@ -72,9 +78,11 @@ def prepare(cfg: RunConfig) -> Scene:
         host_s_m=start_s,
         min_gap_m=cfg.agents.min_gap_m,
         clear_behind_m=cfg.agents.clear_behind_m,
-        clear_ahead_m=cfg.agents.clear_ahead_m,
+        clear_ahead_m=max(cfg.agents.clear_ahead_m, (cfg.agents.lead_gap_m or 0.0) + 20.0),
         seed=cfg.seed,
     )
+    if lead:
+        agents = lead + [replace(a, id=f"agent{k + 1}") for k, a in enumerate(agents)]
     if road.closed:
         target = cfg.laps * road.length_m
     else:
@@ -88,7 +96,27 @@ def make_driver(cfg: RunConfig):
     kind = cfg.controller.kind
     if kind == "autopilot":
         return Autopilot(cfg.controller.autopilot, seed=cfg.seed)
+    if kind == "a1a8":
+        from cosim.controller.a1a8 import A1A8
+
+        return A1A8(cfg.controller.a1a8)
+    if kind == "deepdriving":
+        from cosim.controller.deepdriving import DeepDriving
+
+        return DeepDriving(cfg.controller.deepdriving)
     raise NotImplementedError(f"controller.kind: {kind!r} is not available yet")
+
+
+def make_perception(cfg: RunConfig, road: Road):
+    """The perception seam (cosim.perception.oracle.RateLimited): the Host's indicators at
+    perception.rate_hz, the last estimate held in between."""
+    from cosim.perception.oracle import OracleEstimator, RateLimited
+
+    if cfg.perception.kind == "oracle":
+        estimate = OracleEstimator(road, cfg.perception.noise, cfg.seed)
+    else:
+        raise NotImplementedError(f"perception.kind: {cfg.perception.kind!r} is not available yet")
+    return RateLimited(estimate, cfg.perception.rate_hz)
 
 
 def initial_car(scene: Scene) -> vehicle.CarState:
@@ -111,6 +139,7 @@ def simulate(scene: Scene, recorder: Recorder) -> dict:
     car_params = cfg.host.car
     max_speed = cfg.host.max_speed_kmh / KMH_PER_MPS
     driver = make_driver(cfg)
+    perception = make_perception(cfg, road)
     car = initial_car(scene)
     distance, end = 0.0, "timeout"
     bridge = Bridge(
@@ -131,8 +160,13 @@ def simulate(scene: Scene, recorder: Recorder) -> dict:
         state = driver.initial_state(obs)
         recorder.record(snap, car, HostCommand())
         while True:
-            # 1. observe
-            obs = Observation(snap.t_s, snap, road, car, car_params, max_speed)
+            # 1. observe: perceived indicators (held between perception frames), opponents
+            perceived = perception.observe(snap)
+            readings = opponents(snap, road, cfg.sensors.range_m, cfg.sensors.noise, cfg.seed)
+            obs = Observation(
+                snap.t_s, snap, road, car, car_params, max_speed,
+                indicators=perceived.five, dd_indicators=perceived.fourteen, opponents=readings,
+            )  # fmt: skip
             # 2. decide
             command, state = driver.decide(obs, state)
             # 3. move

@@ -7,42 +7,8 @@
 - evaluate    evaluate(checkpoint, data_dir, out_dir): sMAE (Table 1); Predictor for the loop
 - checkpoint  save_checkpoint / load_checkpoint
 
-Importing this package imports torch; the oracle perception path should not import it. The
-functions train and evaluate are not re-exported here (they would shadow their modules):
-`from cosim.perception.train import train`, `from cosim.perception.evaluate import evaluate`.
+The package itself imports nothing: import the modules (`from cosim.perception.train import
+train`), so the oracle perception path never loads torch.
 """
 
 from __future__ import annotations
-
-from cosim.perception.checkpoint import load_checkpoint, save_checkpoint
-from cosim.perception.dataset import DatasetWriter, FrameDataset, read_labels, read_manifest
-from cosim.perception.evaluate import Predictor
-from cosim.perception.models import MODELS, build_model
-from cosim.perception.targets import (
-    DEEPDRIVING14_NAMES,
-    INDICATOR_SETS,
-    LABEL_NAMES,
-    PAPER5_NAMES,
-    decode,
-    encode,
-)
-from cosim.perception.train import TrainConfig
-
-__all__ = [
-    "DEEPDRIVING14_NAMES",
-    "INDICATOR_SETS",
-    "LABEL_NAMES",
-    "MODELS",
-    "PAPER5_NAMES",
-    "DatasetWriter",
-    "FrameDataset",
-    "Predictor",
-    "TrainConfig",
-    "build_model",
-    "decode",
-    "encode",
-    "load_checkpoint",
-    "read_labels",
-    "read_manifest",
-    "save_checkpoint",
-]

@@ -1,0 +1,217 @@
+"""The benchmark suite: one command, one table, one JSON file; every figure a median of repeats.
+
+    python -m benchmarks [--quick] [--json benchmarks/results.json] [--only NAME ...]
+
+Parts (each also runs on its own as `python -m benchmarks.<part>`):
+  bridge       bare SUMO stepping vs the bridge step, 0/20/40/80 agents (bridge_bench)
+  closed_loop  bare SUMO vs bridge vs the loop with oracle / with the shipped CNN (one core)
+  render       camera frames/s vs image size and cars in view, one core (render_bench)
+  collect      labelled frames/s of `cosim collect` (sim + render + labels + shards), one core
+  train        training iterations/s of each model at its input size, batch 32, one thread
+  eval         sMAE evaluation frames/s of the shipped model (batch 64)
+  sweep        wall time of a small sweep on 1 and 2 worker processes
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+SHIPPED = ROOT / "models" / "compact.pt"
+
+
+def machine() -> dict:
+    import torch
+
+    return {
+        "python": platform.python_version(),
+        "cpu": platform.processor() or platform.machine(),
+        "cores": os.cpu_count(),
+        "torch": torch.__version__,
+        "load_average": os.getloadavg(),
+    }
+
+
+def bench_bridge(quick: bool) -> dict:
+    from benchmarks.bridge_bench import measure
+
+    steps, repeats = (200, 3) if quick else (600, 7)
+    return {"rows": [measure(n, steps, repeats, 0.8) for n in (0, 20, 40, 80)]}
+
+
+def bench_closed_loop(quick: bool) -> dict:
+    from benchmarks.closed_loop_bench import run
+
+    return run(seconds=20 if quick else 60, repeats=1 if quick else 3)
+
+
+def bench_render(quick: bool) -> dict:
+    from benchmarks.render_bench import run
+
+    return run(repeats=3 if quick else 7, frames=24)
+
+
+def bench_collect(quick: bool) -> dict:
+    from cosim.collect import collect, load_collect_config
+
+    cfg = load_collect_config(
+        None,
+        [
+            "tracks=[test]",
+            "frame_every=1",
+            f"scenarios={{traffic: {{duration_s: {10 if quick else 30}, agents: 20}}}}",
+        ],
+    )
+    rates = []
+    for _ in range(1 if quick else 3):
+        with tempfile.TemporaryDirectory() as tmp:
+            t0 = time.perf_counter()
+            out = collect(cfg, Path(tmp) / "data", progress=False)
+            wall = time.perf_counter() - t0
+            count = json.loads((out / "manifest.json").read_text())["count"]
+            rates.append(count / wall)
+    fps = statistics.median(rates)
+    return {"frames_per_s": fps, "paper_500k_min_on_2_cores": 500_000 / fps / 2 / 60}
+
+
+def bench_train(quick: bool) -> dict:
+    import torch
+
+    from cosim.perception.models import INPUT_SIZES, build_model
+    from cosim.perception.targets import masked_weighted_mae
+
+    torch.set_num_threads(1)
+    out = {}
+    for name in ("compact", "alexnet_plus", "googlenet", "googlenet_plus"):
+        model = build_model(name)
+        model.train()
+        opt = torch.optim.SGD(model.parameters(), lr=1e-3, momentum=0.9)
+        h, w = INPUT_SIZES[name]
+        x, y = torch.rand(32, 3, h, w), torch.rand(32, 14)
+        times = []
+        for k in range((2 if quick else 4) + 1):
+            t0 = time.perf_counter()
+            pred = model(x)
+            pred = pred[0] if isinstance(pred, tuple) else pred
+            loss = masked_weighted_mae(pred, y, "paper5")
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            if k:  # the first step warms up
+                times.append(time.perf_counter() - t0)
+        out[name] = {"input": [h, w], "batch": 32, "iters_per_s": 1 / statistics.median(times)}
+    return out
+
+
+def bench_eval(quick: bool) -> dict:
+    import numpy as np
+
+    from cosim.perception.evaluate import Predictor
+
+    if not SHIPPED.is_file():
+        return {"skipped": f"{SHIPPED} missing"}
+    predictor = Predictor(SHIPPED, num_threads=1)
+    h, w = predictor.input_size
+    frames = np.random.default_rng(0).integers(0, 255, (256, h, w, 3), dtype=np.uint8)
+    rates = []
+    for _ in range(3 if quick else 7):
+        t0 = time.perf_counter()
+        for k in range(0, len(frames), 64):
+            predictor.predict_batch(frames[k : k + 64])
+        rates.append(len(frames) / (time.perf_counter() - t0))
+    t1 = []
+    for frame in frames[:100]:
+        t0 = time.perf_counter()
+        predictor.predict(frame)
+        t1.append(time.perf_counter() - t0)
+    return {
+        "frames_per_s_batch64": statistics.median(rates),
+        "batch1_ms": 1e3 * statistics.median(t1),
+    }
+
+
+def bench_sweep(quick: bool) -> dict:
+    """A 4-point sweep on 1 and then 2 workers; the ratio is the speed-up of the second."""
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        sweep = Path(tmp) / "s.yaml"
+        laps = 0.05 if quick else 0.15
+        sweep.write_text(
+            f"base: {ROOT / 'experiments' / 'autopilot.yaml'}\n"
+            f"set: {{laps: {laps}, output.plot: false}}\n"
+            "grid: {seed: [0, 1, 2, 3]}\n"
+        )
+        for workers in (1, 2):
+            t0 = time.perf_counter()
+            subprocess.run(
+                [sys.executable, "-m", "cosim.cli", "sweep", str(sweep), "--out",
+                 f"{tmp}/w{workers}", "--workers", str(workers), "--no-progress"],
+                check=True, capture_output=True,
+            )  # fmt: skip
+            out[f"workers_{workers}_s"] = time.perf_counter() - t0
+    out["speedup_2_vs_1"] = out["workers_1_s"] / out["workers_2_s"]
+    return out
+
+
+PARTS = {
+    "bridge": bench_bridge,
+    "closed_loop": bench_closed_loop,
+    "render": bench_render,
+    "collect": bench_collect,
+    "train": bench_train,
+    "eval": bench_eval,
+    "sweep": bench_sweep,
+}
+
+
+def report(results: dict) -> None:
+    print(f"machine: {results['machine']}")
+    r = results.get("bridge")
+    if r:
+        print("\nbridge step vs bare SUMO (µs per 1/30 s step)")
+        for row in r["rows"]:
+            print(f"  {row['agents']:>3} agents  bare {row['bare_us']:7.1f}  bridge "
+                  f"{row['bridge_us']:7.1f}  ratio {row['ratio']:.2f}")  # fmt: skip
+    r = results.get("closed_loop")
+    if r:
+        from benchmarks.closed_loop_bench import report as loop_report
+
+        print()
+        loop_report(r)
+    r = results.get("render")
+    if r:
+        from benchmarks.render_bench import report as render_report
+
+        print()
+        render_report(r)
+    for name in ("collect", "train", "eval", "sweep"):
+        if name in results:
+            print(f"\n{name}: {json.dumps(results[name], indent=1)}")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="fewer repeats (a smoke test)")
+    parser.add_argument("--only", nargs="*", choices=sorted(PARTS), help="run only these parts")
+    parser.add_argument("--json", default=str(ROOT / "benchmarks" / "results.json"))
+    args = parser.parse_args()
+    results: dict = {"machine": machine()}
+    for name in args.only or PARTS:
+        print(f"... {name}", file=sys.stderr, flush=True)
+        results[name] = PARTS[name](args.quick)
+    report(results)
+    Path(args.json).write_text(json.dumps(results, indent=2))
+    print(f"\nwrote {args.json}")
+
+
+if __name__ == "__main__":
+    main()

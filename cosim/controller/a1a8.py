@@ -1,0 +1,400 @@
+"""The paper's controller: Algorithms A1-A7 (Lee et al., Appendix) on perceived indicators.
+
+Inputs, and nothing else: the perceived Indicators (Angle, toMiddle, D1-D3; cosim.affordance),
+the opponents sensor (cosim.sensors; A8 in cosim.controller.agentstate), the Host's own
+telemetry (longitudinal speed, rpm, gear, driven and mean wheel speeds, yaw) and the network's
+lane layout at the Host's position (lane_width / road_width of the paper are read from it).
+Each procedure is a pure function named after the paper's; `decide` chains them once a step.
+
+Readings of the paper, and what SUMO made us add (each addition names its parameter):
+
+- A1 STEER. Line 3 steers toward `offset`: Angle -= (toMiddle - offset) / road_width. Lines
+  4-8 pull toward the centre of the lane region the Host is in (|toMiddle| < lane_width -> 0,
+  else +-lane_width): lane keeping. Applied on top of line 3 they do not compose: the Host's
+  equilibrium becomes (offset + that centre) / 2, which is no lane centre while A2 moves the
+  offset, so a Host heading for the left lane stalls on the marking; and doubling the lateral
+  gain made the Host leave the road under the paper's perception errors (Table 1 as Gaussian
+  noise; 2-lane roads even without noise). We read lines 4-8 as the lane keeping A2's offset
+  already provides (our offsets are lane centres): ONE pull, 1/road_width, toward the offset.
+  road_width = carriageway width + road_width_margin_m (the paper's 13 m for 3 x 4 m lanes).
+- A2 GETOFFSET. `offset` moves by parms_m per decision toward the centre of the lane A2 picks
+  (the paper's offset +-= parms, bounded at lane centres) and, when nothing blocks, back toward
+  the home lane by return_m per decision ("goes slowly to zero"). The paper's Agent_State1 test
+  is the nearest Agent ahead in the Host's path that is slower than the speed cap; the side
+  rules (Agent's toMiddle beyond +-1.5 m, D2 < 10 with D1 > 10 / D3 > 10) are the paper's, with
+  1.5 m read as agent_side_frac of the lane width and toMiddle taken relative to the Host's lane
+  centre. Additions, each for a SUMO difference:
+  home_lane "right": SUMO's Agents keep right (lcKeepRight), so the paper's home, the middle
+  lane (zero), is nearly empty and a Host there never overtakes (0 lane changes in 10 seeds);
+  "middle" restores the paper. blocked_headway_s: "occupied" grows with speed, since a Host
+  following at a safe distance never gets within the paper's 10 m (10 m alone: no overtake,
+  59.8 km/h mean). lane_is_free (rear_gap_m, rear_ttc_s): a lane is entered or returned to only
+  when the opponents sensor shows it free (the sensor corrects D1/D3, as the paper says; SUMO's
+  Agents do not make room for a car not yet in their lane), a change is aborted while the Host
+  has not crossed, and the Host does not return in front of a slower car (return_ahead_m).
+- A3 FILTERS. For the Agent in state 3 laterally within near_gap_m: steer = parm1 steer +
+  parm2 diff_yaw / steer_lock, applied only while the two cars converge (TORCS bt's
+  filterSColl, which A3 comes from).
+- A4 ACCEL / ALLOWEDSPEED. The road tangent is estimated as Angle + Host yaw on each new
+  perception frame; curvature = its change over >= kappa_baseline_m travelled, exponentially
+  smoothed (kappa_smoothing) so that Angle noise does not brake the Host in bends; the bend
+  speed is sqrt(lateral_accel_mps2 / |curvature|). accel = allowed_rpm / current_rpm (rpm of
+  the allowed speed in the CURRENT gear) above the allowed speed, else 1. The allowed speed is
+  also capped by the Host's speed cap and (addition, follow_*) by a following speed for Agents
+  ahead in the path widened by follow_margin_m: it keeps A6's brake = 1 an emergency. Without
+  it the runs had no contacts either, but up to 306 steps of brake = 1 per lap and, once, a
+  full brake in the 85 m hairpin that spun the car; with it, no Agent_State2 at all.
+- A5 TCS, A7 ABS: as printed. A6 BRAKE: as printed, brake = 1 in Agent_State2. As in TORCS's
+  bt robot (which A4-A7 come from) the throttle is released while braking.
+
+Parameters tried (runs in docs/controller.md): no value gave a contact on the test track (20
+Agents, seeds 0-9; 40 Agents with 1.25 x Table 1 noise, seeds 0-4); they differ in overtaking:
+
+| parameter | tried | chosen | why |
+|---|---|---|---|
+| parms_m (per 1/30 s) | 0.03, 0.05, 0.1 | 0.05 | 1.5 m/s: a 4 m change in ~3 s |
+| return_m | 0.02, 0.03, 0.05 | 0.03 | back more slowly than out, as "slowly" asks |
+| parm1, parm2 | (0.5, 1), (1, 0.5), (1, 1) | 1, 0.5 | same runs; keeps A1's authority in bends |
+| blocked_headway_s | 0 (paper), 0.5, 1, 1.5 | 1.0 | 0: 1 lane change per lap, 59.8 km/h |
+| follow_headway_s | 0.3, 0.5, 0.8 | 0.5 | no state 2 in steady following |
+| kappa_baseline_m, _smoothing | (6, 0.5), (10, 0.3) | 10, 0.3 | fewer noise-driven bend brakes |
+| home_lane | middle (paper), right | right | middle: 0 lane changes (Agents keep right) |
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, replace
+from typing import Literal
+
+from cosim.affordance import Indicators, wrap_angle
+from cosim.controller.agentstate import (
+    AgentAssessment,
+    AgentParams,
+    LaneLayout,
+    assess,
+    host_path,
+    lane_is_free,
+    overlaps,
+    slower_ahead_within,
+)
+from cosim.controller.base import Observation
+from cosim.sensors import Opponent
+from cosim.state import HostCommand
+from cosim.vehicle import CarParams, CarState, rpm_for_speed
+
+
+@dataclass(frozen=True)
+class A1A8Params:
+    # A1 STEER
+    road_width_margin_m: float = 1.0  # m added to the carriageway for road_width (13 = 3 x 4 + 1)
+    # A2 GETOFFSET
+    parms_m: float = 0.05  # m the offset moves per decision toward the overtaking lane
+    return_m: float = 0.03  # m per decision back toward the home lane ("slowly to zero")
+    blocked_d2_m: float = 10.0  # m, the paper's D2 < 10: the Host's lane is occupied
+    blocked_headway_s: float = 1.0  # s of Host speed added to blocked_d2_m (addition)
+    free_di_m: float = 10.0  # m, the paper's D1 > 10 / D3 > 10: that lane is free ahead
+    agent_side_frac: float = 0.375  # of the lane width: the paper's 1.5 m of a 4 m lane
+    rear_gap_m: float = 5.0  # m bumper gap to a car behind in the lane entered (addition)
+    rear_ttc_s: float = 3.0  # s of that car's closing speed added to rear_gap_m (addition)
+    home_lane: Literal["middle", "right"] = "right"  # where the offset returns (see docstring)
+    return_ahead_m: float = 40.0  # m, no return into a lane with a slower car this close ahead
+    # A3 FILTERS
+    near_gap_m: float = 1.0  # m edge to edge: an Agent alongside this close is "near"
+    parm1: float = 1.0  # weight of A1's steer
+    parm2: float = 0.5  # weight of the steer that turns the Host parallel to the Agent
+    # A4 ACCEL / ALLOWEDSPEED
+    lateral_accel_mps2: float = 5.0  # m/s^2 in a bend: about half the tyres' grip
+    kappa_baseline_m: float = 10.0  # m travelled between the tangent estimates differenced
+    kappa_smoothing: float = 0.3  # weight of a new curvature estimate (exponential average)
+    follow_decel_mps2: float = 2.5  # m/s^2 the following speed plans to brake with (addition)
+    follow_headway_s: float = 0.5  # s of time gap kept behind the front Agent (addition)
+    follow_gap_m: float = 2.0  # m bumper gap kept at equal speeds besides the headway
+    follow_margin_m: float = 0.5  # m added each side of the A8 path for following (addition)
+    # A5 TCS
+    tcs_slip_mps: float = 2.0  # m/s, the paper's TCSslip
+    tcs_range_mps: float = 10.0  # m/s, the paper's TCSrange
+    # A7 ABS
+    abs_speed_mps: float = 3.0  # m/s, the paper's ABSspeed
+    abs_slip_mps: float = 2.0  # m/s, the paper's ABSslip
+    abs_range_mps: float = 5.0  # m/s, the paper's ABSrange
+    # A8 AGENTSTATE (cosim.controller.agentstate.AgentParams)
+    range_m: float = 60.0  # m, the paper's sensor range
+    side_ds_m: float = 4.5  # m, the paper's |D_exact| < 4.5: alongside
+    brake_decel_mps2: float = 6.0  # m/s^2 assumed at brake 1 in the needed brake distance
+    reaction_s: float = 0.2  # s of reaction in the needed brake distance
+    brake_margin_m: float = 1.5  # m bumper gap left once the speeds match
+    lateral_margin_m: float = 0.4  # m each side of the Host's path: "same lane"
+    slower_margin_mps: float = 1.0  # m/s under the speed cap that make an Agent "slower"
+
+    @functools.cached_property
+    def a8(self) -> AgentParams:
+        return AgentParams(
+            self.range_m, self.side_ds_m, self.brake_decel_mps2, self.reaction_s,
+            self.brake_margin_m, self.lateral_margin_m, self.slower_margin_mps,
+        )  # fmt: skip
+
+
+@dataclass(frozen=True)
+class A1A8State:
+    offset_m: float = math.nan  # A2's lateral target, carriageway frame (+ left)
+    target_lane: int = -1  # SUMO lane index whose centre the offset moves to; -1: not yet set
+    returning: bool = False  # the target is the way home (return_m), not an overtake (parms_m)
+    tangent_rad: float = math.nan  # road tangent estimate at the last curvature update
+    travelled_m: float = 0.0  # since that estimate
+    kappa_per_m: float = 0.0  # smoothed curvature estimate
+    last_angle_rad: float = math.nan  # the last perceived Angle: a change = a new frame
+    last_t_s: float = math.nan
+    agent_state: int = 0  # the last A8 state (for logs)
+    lane_changes: int = 0  # lane changes A2 decided
+
+
+# ---------------------------------------------------------------------- A1, A3
+def steer(
+    ind: Indicators, offset_m: float, layout: LaneLayout, lock_rad: float, p: A1A8Params
+) -> float:
+    """STEER (Algorithm A1): Angle - (toMiddle - offset) / road_width, over the steer lock."""
+    road_width = layout.road_width_m + p.road_width_margin_m
+    # Lines 3-8 as one pull toward the lane centre A2 picked (module docstring).
+    angle = ind.angle_rad - (ind.to_middle_m - offset_m) / road_width
+    return angle / lock_rad
+
+
+def filters(
+    steer_cmd: float, agents: AgentAssessment, host_yaw_rad: float, host_width_m: float,
+    lock_rad: float, p: A1A8Params,
+) -> float:  # fmt: skip
+    """FILTERS (Algorithm A3): turn parallel to a near Agent alongside (Agent_State3)."""
+    o = agents.side
+    if o is None:
+        return steer_cmd
+    if abs(o.dd_m) - 0.5 * (host_width_m + o.width_m) >= p.near_gap_m:
+        return steer_cmd
+    diff_yaw = wrap_angle(o.yaw_rad - host_yaw_rad)
+    if diff_yaw * o.dd_m >= 0.0:  # not converging: leave A1 alone
+        return steer_cmd
+    return p.parm1 * steer_cmd + p.parm2 * diff_yaw / lock_rad
+
+
+# ---------------------------------------------------------------------- A2
+def get_offset(
+    ind: Indicators,
+    agents: AgentAssessment,
+    readings: tuple[Opponent, ...],
+    layout: LaneLayout,
+    v_mps: float,
+    v_cap_mps: float,
+    host_length_m: float,
+    st: A1A8State,
+    p: A1A8Params,
+) -> tuple[float, int, bool]:
+    """GETOFFSET (Algorithm A2) -> (offset, target lane, returning)."""
+    a8 = p.a8
+    lane_now = layout.lane_of(ind.to_middle_m)
+    target = min(max(st.target_lane, 0), layout.count - 1)
+    returning = st.returning
+
+    def free(lane: int) -> bool:
+        return lane_is_free(
+            lane, layout, readings, v_mps, host_length_m, p.free_di_m, p.rear_gap_m,
+            p.rear_ttc_s, a8,
+        )  # fmt: skip
+
+    front = agents.front
+    blocked = (
+        front is not None
+        and front.speed_mps < v_cap_mps - a8.slower_margin_mps
+        and ind.d2_m < p.blocked_d2_m + p.blocked_headway_s * v_mps
+    )
+    if target == lane_now:
+        if blocked:  # Agent_State1 and the Host's lane is occupied: overtake
+            rel = front.to_middle_m - layout.offsets_m[lane_now]
+            side_m = p.agent_side_frac * layout.widths_m[lane_now]
+            left, right = lane_now + 1, lane_now - 1
+            if rel > side_m:  # the Agent is near or in the left lane
+                options: tuple[int, ...] = (right,)
+            elif rel < -side_m:  # near or in the right lane
+                options = (left,)
+            else:
+                options = tuple(
+                    lane for lane, d in ((left, ind.d1_m), (right, ind.d3_m)) if d > p.free_di_m
+                )
+            for lane in options:
+                if free(lane):
+                    target, returning = lane, False
+                    break
+        elif target != (home := layout.home_lane(p.home_lane)):  # the offset goes home
+            step = target + (1 if home > target else -1)
+            if free(step) and not slower_ahead_within(
+                step, layout, readings, v_cap_mps, p.return_ahead_m, a8
+            ):
+                target, returning = step, True
+    elif not free(target):  # the lane filled up before the Host crossed: stay
+        target = lane_now
+    goal = layout.offsets_m[target]
+    rate = p.return_m if returning else p.parms_m
+    offset = st.offset_m + min(rate, max(-rate, goal - st.offset_m))
+    return offset, target, returning
+
+
+# ---------------------------------------------------------------------- A4-A7
+def road_curvature(
+    ind: Indicators, yaw_rad: float, v_mps: float, dt_s: float, st: A1A8State, p: A1A8Params
+) -> A1A8State:
+    """The curvature ALLOWEDSPEED needs, from successive tangent estimates Angle + yaw."""
+    travelled = st.travelled_m + v_mps * dt_s
+    if ind.angle_rad == st.last_angle_rad:  # no new perception frame
+        return replace(st, travelled_m=travelled)
+    tangent = wrap_angle(ind.angle_rad + yaw_rad)
+    st = replace(st, last_angle_rad=ind.angle_rad, travelled_m=travelled)
+    if math.isnan(st.tangent_rad):
+        return replace(st, tangent_rad=tangent, travelled_m=0.0)
+    if travelled < p.kappa_baseline_m:
+        return st
+    kappa = wrap_angle(tangent - st.tangent_rad) / travelled
+    smoothed = st.kappa_per_m + p.kappa_smoothing * (kappa - st.kappa_per_m)
+    return replace(st, tangent_rad=tangent, travelled_m=0.0, kappa_per_m=smoothed)
+
+
+def following_speed(
+    readings: tuple[Opponent, ...], path: tuple[float, float], host_length_m: float, p: A1A8Params
+) -> float:
+    """Highest speed from which the Host can still match the speed of every Agent ahead (A8's
+    D_exact > 4.5 m; cars alongside are A3's) that reaches into its path widened by
+    follow_margin_m (addition: brake early and gently, so that A6's brake = 1 of Agent_State2
+    stays an emergency)."""
+    lo, hi = path[0] - p.follow_margin_m, path[1] + p.follow_margin_m
+    v = math.inf
+    for o in readings:
+        if o.ds_m > p.side_ds_m and overlaps(o, lo, hi):
+            v = min(v, _matching_speed(o, host_length_m, p))
+    return v
+
+
+def _matching_speed(front: Opponent, host_length_m: float, p: A1A8Params) -> float:
+    gap = front.ds_m - 0.5 * (host_length_m + front.length_m) - p.follow_gap_m
+    b, h, va = p.follow_decel_mps2, p.follow_headway_s, max(0.0, front.speed_mps)
+    # v h + (v^2 - va^2) / (2 b) = gap  ->  v = b (-h + sqrt(h^2 + 2 (gap + va^2/(2b)) / b))
+    c = gap + va * va / (2.0 * b)
+    if c <= 0.0:
+        return 0.0
+    return b * (-h + math.sqrt(h * h + 2.0 * c / b))
+
+
+def allowed_speed(
+    kappa_per_m: float, v_cap_mps: float, v_follow_mps: float, p: A1A8Params
+) -> float:
+    """ALLOWEDSPEED (in A4): bend speed of the estimated curvature, the cap, the following."""
+    bend = math.sqrt(p.lateral_accel_mps2 / max(abs(kappa_per_m), 1e-9))
+    return min(v_cap_mps, bend, v_follow_mps)
+
+
+def accel(v_mps: float, allowed_mps: float, car: CarState, car_params: CarParams) -> float:
+    """ACCEL (Algorithm A4) before TCS: allowed_rpm / current_rpm in the current gear."""
+    if v_mps > allowed_mps:
+        return rpm_for_speed(car_params, allowed_mps, car.gear) / max(car.rpm, 1.0)
+    return 1.0
+
+
+def tcs(accel_cmd: float, driven_wheels_mps: float, v_mps: float, p: A1A8Params) -> float:
+    """TCS (Algorithm A5): cut the throttle as the driven wheels spin faster than the car."""
+    slip = driven_wheels_mps - v_mps
+    if slip > p.tcs_slip_mps:
+        accel_cmd -= min(accel_cmd, (slip - p.tcs_slip_mps) / p.tcs_range_mps)
+    return accel_cmd
+
+
+def brake(v_mps: float, allowed_mps: float, agent_state: int) -> float:
+    """BRAKE (Algorithm A6) before ABS."""
+    out = min(1.0, v_mps - allowed_mps) if v_mps > allowed_mps else 0.0
+    if agent_state == 2:
+        out = 1.0
+    return out
+
+
+def abs_filter(brake_cmd: float, v_mps: float, avg_wheels_mps: float, p: A1A8Params) -> float:
+    """ABS (Algorithm A7): release the brake as the wheels turn slower than the car."""
+    if v_mps > p.abs_speed_mps:
+        slip = v_mps - avg_wheels_mps
+        if slip > p.abs_slip_mps:
+            brake_cmd -= min(brake_cmd, (slip - p.abs_slip_mps) / p.abs_range_mps)
+    return brake_cmd
+
+
+# ---------------------------------------------------------------------- one decision
+def decide(
+    ind: Indicators,
+    readings: tuple[Opponent, ...],
+    car: CarState,
+    car_params: CarParams,
+    layout: LaneLayout,
+    v_cap_mps: float,
+    t_s: float,
+    st: A1A8State,
+    p: A1A8Params,
+) -> tuple[HostCommand, A1A8State]:
+    """A1-A8 once: (steer, accel, brake) and the next controller state."""
+    v = max(0.0, car.speed_mps)
+    length, width, lock = car_params.length_m, car_params.width_m, car_params.steer_lock_rad
+    dt = 0.0 if math.isnan(st.last_t_s) else max(0.0, t_s - st.last_t_s)
+    if st.target_lane < 0 or math.isnan(st.offset_m):
+        lane = layout.lane_of(ind.to_middle_m)
+        st = replace(st, target_lane=lane, offset_m=layout.offsets_m[lane])
+    path = host_path(ind.to_middle_m, st.offset_m, width, p.a8)
+    agents = assess(readings, v, length, width, path, p.a8)
+    offset, target, returning = get_offset(
+        ind, agents, readings, layout, v, v_cap_mps, length, st, p
+    )
+    steer_cmd = filters(steer(ind, offset, layout, lock, p), agents, car.yaw_rad, width, lock, p)
+    st = road_curvature(ind, car.yaw_rad, v, dt, st, p)
+    v_follow = following_speed(readings, path, length, p)
+    allowed = allowed_speed(st.kappa_per_m, v_cap_mps, v_follow, p)
+    accel_cmd = tcs(accel(v, allowed, car, car_params), car.driven_wheels_speed_mps, v, p)
+    brake_cmd = abs_filter(brake(v, allowed, agents.state), v, car.avg_wheels_speed_mps, p)
+    if brake_cmd > 0.0:
+        accel_cmd = 0.0
+    changes = st.lane_changes + (target != st.target_lane)
+    st = replace(
+        st, offset_m=offset, target_lane=target, returning=returning, last_t_s=t_s,
+        agent_state=agents.state, lane_changes=changes,
+    )  # fmt: skip
+    return HostCommand(steer_cmd, accel_cmd, brake_cmd).clipped(), st
+
+
+class A1A8:
+    """The Driver (cosim.controller.base): A1-A8 on obs.indicators and obs.opponents."""
+
+    def __init__(self, params: A1A8Params | None = None) -> None:
+        self.p = params or A1A8Params()
+
+    def initial_state(self, obs: Observation) -> A1A8State:
+        return A1A8State()
+
+    def decide(self, obs: Observation, st: A1A8State) -> tuple[HostCommand, A1A8State]:
+        if obs.indicators is None:
+            raise ValueError("A1-A8 needs perceived indicators (obs.indicators)")
+        # Lane layout of the network at the Host's position: the paper's lane/road width.
+        layout = LaneLayout.at(obs.road, obs.snapshot.host.s_m)
+        return decide(
+            obs.indicators, obs.opponents, obs.car, obs.car_params, layout,
+            obs.max_speed_mps, obs.t_s, st, self.p,
+        )  # fmt: skip
+
+
+__all__ = [
+    "A1A8",
+    "A1A8Params",
+    "A1A8State",
+    "abs_filter",
+    "accel",
+    "allowed_speed",
+    "brake",
+    "decide",
+    "filters",
+    "following_speed",
+    "get_offset",
+    "road_curvature",
+    "steer",
+    "tcs",
+]

@@ -1,0 +1,237 @@
+"""AGENTSTATE (the paper's Algorithm A8) and the lane geometry the A1-A8 controller may know.
+
+Inputs are only what the paper allows the Host: the opponents sensor (cosim.sensors, exact
+along-road distance D_exact = ds_m, lateral distance, speed, yaw, the Agent's toMiddle), the
+Host's own speed and the lane layout of the network at the Host's position (lane centres and
+widths in the carriageway frame, which is the frame of toMiddle).
+
+A8 per Agent, on the paper's geometry (D_exact centre to centre, + ahead):
+  |D_exact| >= range                      -> 0 (no Agent in range)
+  D_exact > 4.5 m                         -> 1 (an Agent ahead)
+    ... and in the Host's path and the needed brake distance exceeds D_exact -> 2
+  -4.5 m < D_exact <= 4.5 m               -> 3 (alongside: lateral collisions)
+  otherwise (behind)                      -> 0
+"Host and Agent in same lane" is read as lateral overlap of the Agent's body with the Host's
+PATH: the band from the Host's position to its lateral target (A2's offset), widened by
+`lateral_margin_m`. That is what a rear-end collision needs, and it includes a car straddling
+into the Host's lane and the lane the Host is moving into. The needed brake distance uses both
+cars' speeds: bumper lengths + margin + reaction distance + (v_host^2 - v_agent^2) / (2 b).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from cosim.road import Road
+from cosim.sensors import Opponent
+
+
+@dataclass(frozen=True)
+class LaneLayout:
+    """Lanes across the carriageway at the Host's position (rightmost first, d + left)."""
+
+    offsets_m: tuple[float, ...]  # lane centres, carriageway frame (the frame of toMiddle)
+    widths_m: tuple[float, ...]
+
+    @staticmethod
+    def at(road: Road, s_m: float) -> LaneLayout:
+        offsets, widths = road.lanes_at(s_m)
+        return LaneLayout(tuple(offsets.tolist()), tuple(widths.tolist()))
+
+    @staticmethod
+    def uniform(count: int, width_m: float) -> LaneLayout:
+        """`count` lanes of `width_m`, centred on the carriageway (tests, synthetic scenes)."""
+        offsets = tuple((j - (count - 1) / 2) * width_m for j in range(count))
+        return LaneLayout(offsets, (width_m,) * count)
+
+    @property
+    def count(self) -> int:
+        return len(self.offsets_m)
+
+    @property
+    def road_width_m(self) -> float:
+        return sum(self.widths_m)
+
+    def exists(self, lane: int) -> bool:
+        return 0 <= lane < len(self.offsets_m)
+
+    def extent(self, lane: int) -> tuple[float, float]:
+        c, w = self.offsets_m[lane], self.widths_m[lane]
+        return c - w / 2, c + w / 2
+
+    def lane_of(self, d_m: float) -> int:
+        """The lane containing d (the nearest one when d is off the carriageway)."""
+        best, best_err = 0, math.inf
+        for j, (c, w) in enumerate(zip(self.offsets_m, self.widths_m)):
+            err = abs(d_m - c) - w / 2
+            if err <= 0:
+                return j
+            if err < best_err:
+                best, best_err = j, err
+        return best
+
+    def home_lane(self, rule: str = "middle") -> int:
+        """Where the Host settles. "middle": the middle lane (the paper's toMiddle -> 0), with an
+        even count the one right of the middle marking; "right": the rightmost lane."""
+        n = len(self.offsets_m)
+        if rule == "right":
+            return 0
+        return n // 2 if n % 2 else max(0, n // 2 - 1)
+
+
+@dataclass(frozen=True)
+class AgentParams:
+    range_m: float = 60.0  # m, the paper's sensor range for Agent states
+    side_ds_m: float = 4.5  # m, |D_exact| below which an Agent is alongside (state 3)
+    brake_decel_mps2: float = 6.0  # m/s^2 the Host surely reaches at brake 1 with ABS (~8 max)
+    reaction_s: float = 0.2  # s, one perception period plus pedal and brake build-up
+    brake_margin_m: float = 1.5  # m, bumper gap still left when the speeds have matched
+    lateral_margin_m: float = 0.4  # m added each side of the Host's path ("same lane")
+    slower_margin_mps: float = 1.0  # m/s below the Host's speed cap that make an Agent "slower"
+
+
+@dataclass(frozen=True)
+class AgentAssessment:
+    """A8 over all readings: the paper's single state plus the Agents each algorithm uses."""
+
+    state: int  # 2 if any Agent is in state 2, else 3, else 1, else 0
+    front: Opponent | None  # nearest Agent ahead in the Host's path (state 1 or 2)
+    side: Opponent | None  # the laterally nearest Agent alongside (state 3)
+
+
+def needed_brake_distance(
+    v_host_mps: float, v_agent_mps: float, l_host_m: float, l_agent_m: float, p: AgentParams
+) -> float:
+    """Centre-to-centre distance the Host needs to match the Agent's speed by braking."""
+    closing = max(0.0, v_host_mps * v_host_mps - v_agent_mps * v_agent_mps)
+    return (
+        0.5 * (l_host_m + l_agent_m)
+        + p.brake_margin_m
+        + v_host_mps * p.reaction_s
+        + closing / (2.0 * p.brake_decel_mps2)
+    )
+
+
+def overlaps(o: Opponent, lo_m: float, hi_m: float) -> bool:
+    """The Agent's body overlaps the lateral band [lo, hi] (Host-relative, + left)."""
+    half = 0.5 * o.width_m
+    return o.dd_m + half > lo_m and o.dd_m - half < hi_m
+
+
+def host_path(to_middle_m: float, offset_m: float, width_m: float, p: AgentParams):
+    """The Host's lateral path band, Host-relative: from where it is to where A2 steers it."""
+    target = offset_m - to_middle_m
+    half = 0.5 * width_m + p.lateral_margin_m
+    return min(0.0, target) - half, max(0.0, target) + half
+
+
+def agent_state(
+    o: Opponent, v_host_mps: float, l_host_m: float, path: tuple[float, float], p: AgentParams
+) -> int:
+    """AGENTSTATE (Algorithm A8) for one Agent; `path` from `host_path`."""
+    d = o.ds_m
+    if not -p.range_m < d < p.range_m:
+        return 0
+    if d > p.side_ds_m:
+        if (
+            overlaps(o, *path)
+            and needed_brake_distance(v_host_mps, o.speed_mps, l_host_m, o.length_m, p) > d
+        ):
+            return 2
+        return 1
+    if d > -p.side_ds_m:
+        return 3
+    return 0
+
+
+def assess(
+    readings: tuple[Opponent, ...],
+    v_host_mps: float,
+    l_host_m: float,
+    w_host_m: float,
+    path: tuple[float, float],
+    p: AgentParams,
+) -> AgentAssessment:
+    """A8 for every reading, gathered into what A2 (front), A3 (side) and A6 (state) use."""
+    state, front, side = 0, None, None
+    side_gap = math.inf
+    for o in readings:
+        k = agent_state(o, v_host_mps, l_host_m, path, p)
+        if k in (1, 2) and overlaps(o, *path) and (front is None or o.ds_m < front.ds_m):
+            front = o
+        elif k == 3:
+            gap = abs(o.dd_m) - 0.5 * (w_host_m + o.width_m)
+            if gap < side_gap:
+                side, side_gap = o, gap
+        state = _merge(state, k)
+    return AgentAssessment(state, front, side)
+
+
+def _merge(a: int, b: int) -> int:
+    rank = {0: 0, 1: 1, 3: 2, 2: 3}  # the state that asks the most of the Host wins
+    return a if rank[a] >= rank[b] else b
+
+
+def lane_is_free(
+    lane: int,
+    layout: LaneLayout,
+    readings: tuple[Opponent, ...],
+    v_host_mps: float,
+    l_host_m: float,
+    free_ahead_m: float,
+    rear_gap_m: float,
+    rear_ttc_s: float,
+    p: AgentParams,
+) -> bool:
+    """May the Host move into `lane`? (Added to A2: SUMO's Agents do not make room.)
+
+    No Agent overlapping the lane (its own toMiddle and width against the lane's extent widened
+    by lateral_margin_m) may be alongside; one ahead must be farther than free_ahead_m (the
+    paper's Di > 10) and than the needed brake distance; one behind must leave a bumper gap of
+    rear_gap_m plus rear_ttc_s of its closing speed.
+    """
+    if not layout.exists(lane):
+        return False
+    lo, hi = layout.extent(lane)
+    lo, hi = lo - p.lateral_margin_m, hi + p.lateral_margin_m
+    for o in readings:
+        half = 0.5 * o.width_m
+        if o.to_middle_m + half <= lo or o.to_middle_m - half >= hi:
+            continue
+        if o.ds_m >= 0.0:
+            need = needed_brake_distance(v_host_mps, o.speed_mps, l_host_m, o.length_m, p)
+            if o.ds_m < max(free_ahead_m, need):
+                return False
+        else:
+            gap = -o.ds_m - 0.5 * (l_host_m + o.length_m)
+            closing = max(0.0, o.speed_mps - v_host_mps)
+            if gap < rear_gap_m + closing * rear_ttc_s:
+                return False
+    return True
+
+
+def slower_ahead_within(
+    lane: int, layout: LaneLayout, readings, v_cap_mps: float, within_m: float, p: AgentParams
+) -> bool:
+    """A slower Agent ahead in `lane` closer than within_m (returning there would block)."""
+    lo, hi = layout.extent(lane)
+    for o in readings:
+        slower = o.speed_mps < v_cap_mps - p.slower_margin_mps
+        if slower and 0.0 < o.ds_m < within_m and lo < o.to_middle_m < hi:
+            return True
+    return False
+
+
+__all__ = [
+    "AgentAssessment",
+    "AgentParams",
+    "LaneLayout",
+    "agent_state",
+    "assess",
+    "host_path",
+    "lane_is_free",
+    "needed_brake_distance",
+    "overlaps",
+    "slower_ahead_within",
+]

@@ -1,0 +1,135 @@
+"""Perception seam and its oracle: ground-truth indicators, optionally noisy, at the CNN's rate.
+
+`RateLimited` is the seam the run loop calls every step: it asks an estimator for new
+indicators every 1/rate_hz seconds (15 Hz in the paper against TORCS's 30 Hz images) and hands
+back the last estimate in between. Any estimator fits: `OracleEstimator` (here) returns the true
+indicators of cosim.affordance, plus Gaussian noise of a given std per indicator in physical
+units; a CNN estimator renders the camera image and decodes the network's outputs instead.
+
+Noise on the fourteen DeepDriving indicators reuses the five's stds where the quantity matches:
+angle -> angle_rad, every ACTIVE toMarking_* -> to_middle_m (independent draws), dist_LL and
+dist_L -> d1_m, dist_MM -> d2_m, dist_RR and dist_R -> d3_m; inactive values and `fast` stay
+exact. Distances are clipped to [0, 75] m after noise. Draws come from a generator derived from
+(seed, step), so an estimate is a pure function of the snapshot and the run's seed. A Gaussian
+of std sigma has a mean absolute error of sigma * sqrt(2/pi) ~ 0.8 sigma.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from cosim.affordance import (
+    DIST_CAP_M,
+    DeepDrivingIndicators,
+    IndicatorNoise,
+    Indicators,
+    ground_truth,
+)
+from cosim.road import Road
+from cosim.state import Snapshot
+
+_STREAM = 0x0AC1E  # separates the oracle's random stream from the sensor's
+
+
+@dataclass(frozen=True)
+class Perceived:
+    """One perception result: both indicator sets and the time of the image they came from."""
+
+    five: Indicators
+    fourteen: DeepDrivingIndicators
+    t_s: float
+
+
+Estimator = Callable[[Snapshot], Perceived]
+
+
+class OracleEstimator:
+    """Ground truth (+ optional noise): `kind: oracle`."""
+
+    def __init__(self, road: Road, noise: IndicatorNoise | None = None, seed: int = 0) -> None:
+        self.road = road
+        self.noise = noise or IndicatorNoise()
+        self.seed = seed
+
+    def __call__(self, snap: Snapshot) -> Perceived:
+        five, fourteen = ground_truth(snap, self.road)
+        if self.noise.any:
+            rng = np.random.default_rng((self.seed, snap.step, _STREAM))
+            five, fourteen = add_noise(five, fourteen, self.noise, rng)
+        return Perceived(five, fourteen, snap.t_s)
+
+
+def _dist(x: float) -> float:
+    return min(DIST_CAP_M, max(0.0, x))
+
+
+def add_noise(
+    five: Indicators, fourteen: DeepDrivingIndicators, n: IndicatorNoise, rng: np.random.Generator
+) -> tuple[Indicators, DeepDrivingIndicators]:
+    """Both sets with Gaussian errors of the given stds (see the module docstring)."""
+    e = rng.standard_normal(17).tolist()
+    angle = five.angle_rad + n.angle_rad * e[0]
+    noisy5 = Indicators(
+        angle,
+        five.to_middle_m + n.to_middle_m * e[1],
+        _dist(five.d1_m + n.d1_m * e[2]),
+        _dist(five.d2_m + n.d2_m * e[3]),
+        _dist(five.d3_m + n.d3_m * e[4]),
+    )
+    f = fourteen
+    in_lane = f.dist_mm < DIST_CAP_M  # in-lane system active (dist_MM exists whenever it is)
+    on_mark = f.to_marking_m < 3.0  # on-marking system active (inactive M = 3.5)
+
+    def mark(x: float, k: int, active: bool) -> float:
+        return x + n.to_middle_m * e[k] if active else x
+
+    def dist(x: float, std: float, k: int) -> float:
+        return _dist(x + std * e[k]) if x < DIST_CAP_M else x
+
+    noisy14 = DeepDrivingIndicators(
+        angle,
+        mark(f.to_marking_l, 5, on_mark and f.to_marking_l > -7.0),
+        mark(f.to_marking_m, 6, on_mark),
+        mark(f.to_marking_r, 7, on_mark and f.to_marking_r < 7.0),
+        dist(f.dist_l, n.d1_m, 8),
+        dist(f.dist_r, n.d3_m, 9),
+        mark(f.to_marking_ll, 10, in_lane and f.to_marking_ll > -9.5),
+        mark(f.to_marking_ml, 11, in_lane),
+        mark(f.to_marking_mr, 12, in_lane),
+        mark(f.to_marking_rr, 13, in_lane and f.to_marking_rr < 9.5),
+        dist(f.dist_ll, n.d1_m, 14),
+        dist(f.dist_mm, n.d2_m, 15),
+        dist(f.dist_rr, n.d3_m, 16),
+        f.fast,
+    )
+    return noisy5, noisy14
+
+
+class RateLimited:
+    """The seam: a new estimate every 1/rate_hz s of simulated time, the last one in between.
+
+    The only mutable object of the perception path; the run loop owns it for one run.
+    """
+
+    def __init__(self, estimate: Estimator, rate_hz: float) -> None:
+        self.estimate = estimate
+        self.period_s = 1.0 / rate_hz
+        self._next_t_s = -1.0
+        self._last: Perceived | None = None
+
+    def observe(self, snap: Snapshot) -> Perceived:
+        # A small tolerance: 1/15 s is not a multiple of the float 1/30 s.
+        t = snap.t_s
+        if self._last is None or t >= self._next_t_s - 1e-6:
+            first = self._last is None
+            self._last = self.estimate(snap)
+            self._next_t_s = (t if first else self._next_t_s) + self.period_s
+            if self._next_t_s <= t + 1e-6:  # fell behind (a step longer than the period)
+                self._next_t_s = t + self.period_s
+        return self._last
+
+
+__all__ = ["IndicatorNoise", "OracleEstimator", "Perceived", "RateLimited", "add_noise"]
