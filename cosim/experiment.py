@@ -18,6 +18,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from cosim import vehicle
+from cosim.affordance import ground_truth
 from cosim.bridge import Bridge, HostPose, HostSpec, SimulationError
 from cosim.config import RunConfig
 from cosim.configio import ConfigError
@@ -30,7 +31,9 @@ from cosim.sensors import opponents
 from cosim.state import HostCommand
 from cosim.tracks import resolve_network
 from cosim.traffic import AgentPlacement, assign_profiles, load_profiles, place_agents
+from cosim.videorun import Video
 
+REPO_ROOT = Path(__file__).resolve().parent.parent
 KMH_PER_MPS = 3.6  # km/h in one m/s
 LOST_MARGIN_M = 8.0  # the Host is lost once this far outside the carriageway
 MIN_MEAN_SPEED_MPS = 3.0  # a run longer than laps at this speed has stalled: stop it
@@ -87,6 +90,10 @@ def prepare(cfg: RunConfig) -> Scene:
         target = cfg.laps * road.length_m
     else:
         target = min(cfg.laps * road.length_m, road.length_m - start_s - car.length_m)
+    if cfg.perception.kind == "cnn":
+        from cosim.perception.cnn import check_compatible
+
+        check_compatible(resolve_checkpoint(cfg.perception.checkpoint), cfg.controller.kind)
     stall_s = target / MIN_MEAN_SPEED_MPS + 30.0
     horizon = cfg.duration_s if cfg.duration_s is not None else stall_s
     return Scene(cfg, net_path, road, profiles, host, agents, horizon, target)
@@ -107,16 +114,52 @@ def make_driver(cfg: RunConfig):
     raise NotImplementedError(f"controller.kind: {kind!r} is not available yet")
 
 
+def resolve_checkpoint(path: str | None) -> Path:
+    """A checkpoint path as given, or else relative to the repository (`models/compact.pt`)."""
+    if path is None:
+        raise ConfigError("perception.checkpoint: required with perception.kind cnn")
+    for candidate in (Path(path), REPO_ROOT / path):
+        if candidate.is_file():
+            return candidate
+    raise ConfigError(f"perception.checkpoint: {path}: no such file")
+
+
 def make_perception(cfg: RunConfig, road: Road):
     """The perception seam (cosim.perception.oracle.RateLimited): the Host's indicators at
     perception.rate_hz, the last estimate held in between."""
     from cosim.perception.oracle import OracleEstimator, RateLimited
 
-    if cfg.perception.kind == "oracle":
-        estimate = OracleEstimator(road, cfg.perception.noise, cfg.seed)
+    if cfg.perception.kind == "cnn":
+        from cosim.perception.cnn import CnnEstimator
+
+        estimate = CnnEstimator(resolve_checkpoint(cfg.perception.checkpoint), road)
     else:
-        raise NotImplementedError(f"perception.kind: {cfg.perception.kind!r} is not available yet")
+        estimate = OracleEstimator(road, cfg.perception.noise, cfg.seed)
     return RateLimited(estimate, cfg.perception.rate_hz)
+
+
+class DynamicError:
+    """dMAE: the mean absolute error, over every step, of the indicators the controller acts
+    on (held between perception frames) against the truth of that step (the paper's Table 3)."""
+
+    def __init__(self, fourteen: bool) -> None:
+        self.fourteen = fourteen
+        self.sums: dict[str, float] = {}
+        self.steps = 0
+
+    def add(self, perceived, snap, road: Road) -> None:
+        true5, true14 = ground_truth(snap, road)
+        est, true = (
+            (perceived.fourteen, true14) if self.fourteen else (perceived.five, true5)
+        )
+        truth = true.as_dict()
+        for name, value in est.as_dict().items():
+            if name != "fast":
+                self.sums[name] = self.sums.get(name, 0.0) + abs(value - truth[name])
+        self.steps += 1
+
+    def result(self) -> dict[str, float]:
+        return {k: v / max(self.steps, 1) for k, v in self.sums.items()}
 
 
 def initial_car(scene: Scene) -> vehicle.CarState:
@@ -140,6 +183,8 @@ def simulate(scene: Scene, recorder: Recorder) -> dict:
     max_speed = cfg.host.max_speed_kmh / KMH_PER_MPS
     driver = make_driver(cfg)
     perception = make_perception(cfg, road)
+    errors = DynamicError(fourteen=cfg.controller.kind == "deepdriving")
+    video = Video(recorder.folder, cfg, road, perception) if cfg.output.video else None
     car = initial_car(scene)
     distance, end = 0.0, "timeout"
     bridge = Bridge(
@@ -162,6 +207,9 @@ def simulate(scene: Scene, recorder: Recorder) -> dict:
         while True:
             # 1. observe: perceived indicators (held between perception frames), opponents
             perceived = perception.observe(snap)
+            errors.add(perceived, snap, road)
+            if video is not None:
+                video.add(snap, perceived)
             readings = opponents(snap, road, cfg.sensors.range_m, cfg.sensors.noise, cfg.seed)
             obs = Observation(
                 snap.t_s, snap, road, car, car_params, max_speed,
@@ -191,11 +239,13 @@ def simulate(scene: Scene, recorder: Recorder) -> dict:
                 break
             if snap.t_s >= scene.horizon_s:
                 break
+        if video is not None:
+            video.close()
     return {
         "end_reason": end,
         "host_distance_m": distance,
         "laps": distance / road.length_m,
-        "lane_changes": getattr(state, "lane_changes", None),
+        "dmae": errors.result(),
     }
 
 

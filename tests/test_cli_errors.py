@@ -72,6 +72,21 @@ def test_network_without_a_loop(tmp_path, capsys, straight_net) -> None:
     assert code == 2 and "no closed loop" in err
 
 
+def test_corrupt_checkpoint(tmp_path, capsys) -> None:
+    bad = tmp_path / "model.pt"
+    bad.write_bytes(b"not a checkpoint at all")
+    code, err = _run(
+        tmp_path, capsys, "--set", "perception.kind=cnn", "--set", f"perception.checkpoint={bad}"
+    )
+    assert code == 2 and err.startswith("error: perception.checkpoint:")
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_missing_checkpoint(tmp_path, capsys) -> None:
+    code, err = _run(tmp_path, capsys, "--set", "perception.kind=cnn")
+    assert code == 2 and "perception.checkpoint: required" in err
+
+
 def test_missing_experiment_file(tmp_path, capsys) -> None:
     code = main(["run", str(tmp_path / "missing.yaml")])
     assert code == 2 and "no such file" in capsys.readouterr().err

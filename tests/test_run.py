@@ -55,3 +55,18 @@ def test_open_route_ends_at_its_end(tmp_path, test_road) -> None:
     cfg = config_from_dict({"route": route}, ["laps=5", "agents.count=4"])
     metrics = run(cfg, tmp_path / "open")
     assert metrics["status"] == "ok" and metrics["end_reason"] == "route_end"
+
+
+@pytest.mark.slow
+def test_video_and_dmae(tmp_path) -> None:
+    import cv2
+
+    cfg = config_from_dict(
+        {}, ["laps=0.03", "agents.count=4", "output.video=true", "perception.noise.d2_m=2.0"]
+    )
+    metrics = run(cfg, tmp_path / "v")
+    assert set(metrics["dmae"]) == {"angle", "to_middle", "d1", "d2", "d3"}
+    assert metrics["dmae"]["to_middle"] < 0.05  # exact, only held for 1/15 s
+    video = cv2.VideoCapture(str(tmp_path / "v" / "camera.mp4"))
+    frames = int(video.get(cv2.CAP_PROP_FRAME_COUNT))
+    assert frames == pytest.approx(metrics["sim_time_s"] * 15, abs=2)

@@ -43,7 +43,13 @@ from cosim.perception.dataset import (
     split_indices,
 )
 from cosim.perception.evaluate import run_model, smae
-from cosim.perception.models import INPUT_SIZES, build_model, last_fc_layers, takes_input_size
+from cosim.perception.models import (
+    INPUT_SIZES,
+    build_model,
+    builder_kwargs,
+    last_fc_layers,
+    takes_input_size,
+)
 from cosim.perception.targets import masked_weighted_mae, per_slot_mae, slots
 
 
@@ -323,6 +329,7 @@ def train(
     kwargs = dict(cfg.model_kwargs)
     if takes_input_size(cfg.model):
         kwargs["input_size"] = tuple(cfg.input_size)
+    kwargs = builder_kwargs(cfg.model, **kwargs)
 
     saved: dict[str, Any] | None = None
     if last_path.exists():  # resume exactly where the last checkpoint left off

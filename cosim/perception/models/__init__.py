@@ -52,6 +52,15 @@ def takes_input_size(name: str) -> bool:
     return "input_size" in inspect.signature(_builder(name)).parameters
 
 
+def builder_kwargs(name: str, **kwargs: object) -> dict[str, object]:
+    """Every keyword of the model's builder: its defaults updated with `kwargs`. Checkpoints
+    store this, so a later change of a default cannot change a saved model's architecture."""
+    params = inspect.signature(_builder(name)).parameters
+    full = {k: p.default for k, p in params.items() if p.default is not inspect.Parameter.empty}
+    full.update(kwargs)
+    return {k: list(v) if isinstance(v, tuple) else v for k, v in full.items()}
+
+
 def build_model(name: str, **kwargs: object) -> nn.Module:
     """Build a registered model. `input_size` is dropped for size-agnostic models (GoogLeNets)."""
     builder = _builder(name)
@@ -76,6 +85,7 @@ __all__ = [
     "GoogLeNet",
     "alexnet_plus",
     "build_model",
+    "builder_kwargs",
     "compact",
     "fuse_for_inference",
     "googlenet",
