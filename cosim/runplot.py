@@ -42,9 +42,13 @@ def plot_run(path: Path, rows: np.ndarray, road, contacts, metrics: dict) -> Pat
     ax.set_ylabel("lateral d (m, + left)")
     ax.grid(alpha=0.3)
     ax = axes[2]
-    ax.plot(t, rows[:, 4], lw=0.8, label="steer")
-    ax.plot(t, rows[:, 5], lw=0.8, label="accel")
-    ax.plot(t, rows[:, 6], lw=0.8, label="brake")
+    # Pedals of TORCS-style controllers switch every step: raw values faint, 1 s means bold.
+    window = max(1, int(round(1.0 / max(np.median(np.diff(t)), 1e-3)))) if len(t) > 1 else 1
+    kernel = np.ones(window) / window
+    for col, name in ((4, "steer"), (5, "accel"), (6, "brake")):
+        (line,) = ax.plot(t, rows[:, col], lw=0.5, alpha=0.25)
+        smooth = np.convolve(rows[:, col], kernel, mode="same")
+        ax.plot(t, smooth, lw=1.2, color=line.get_color(), label=f"{name} (1 s mean)")
     ax.set_ylabel("command")
     ax.set_xlabel("time (s)")
     ax.legend(loc="upper right", ncol=3, fontsize=8)

@@ -37,7 +37,8 @@ NAMES = [
 ]
 COLUMNS = [
     "agents.count", "seed", "status", "collisions_total", "collisions_host", "damage_host",
-    "damage_agents", "laps", "mean_speed_kmh", "wall_time_s", "point", "error",
+    "damage_agents", "laps", "mean_speed_kmh", "wall_time_s",
+    "dmae_angle", "dmae_to_middle", "dmae_d1", "dmae_d2", "dmae_d3", "point", "error",
 ]  # fmt: skip
 
 
