@@ -1,5 +1,7 @@
 # Training data for the shipped compact CNN: the paper's three scenarios on the seven training
 # tracks, appearance randomised per episode (and every 30 s). About 113,000 frames at 140x105.
+# In traffic the Host also hops to another free lane every ~12 s, so the CNN sees traffic from
+# every lane (A1-A8 keeps right; a CNN that only saw the middle lane mislabels lanes there).
 #   cosim collect experiments/collect_train.yaml --out data/train
 scenarios:
   zigzag: {runs_per_track: 2, duration_s: 150, wander_m: 1.5, lane_hop_period_s: 8}
@@ -16,4 +18,5 @@ scenarios:
     runs_per_track: 3
     duration_s: 180
     agents: 20
+    lane_hop_period_s: 12
     behaviours: {normal: 0.5, aggressive: 0.2, slow: 0.15, zigzag: 0.15}
