@@ -25,6 +25,7 @@ from tqdm import tqdm
 
 from cosim import affordance
 from cosim.appearance import Appearance, random_appearance
+from cosim.atomic import write_json
 from cosim.config import RunConfig, config_from_dict
 from cosim.configio import build, load_yaml, param, to_dict
 from cosim.experiment import prepare, simulate
@@ -221,18 +222,12 @@ def collect(cfg: CollectConfig, out: str | Path, *, progress: bool = True) -> Pa
         frames += recorder.frames
         shards = len(list(out.glob("frames_*.npy")))
         done = {"episodes": [*done["episodes"], ep.key], "shards": shards}
-        _write_json(out / PROGRESS, done)
+        write_json(out / PROGRESS, done)
         bar.update(1)
         bar.set_postfix(frames=writer.count, fps=f"{frames / (time.perf_counter() - t0):.0f}")
     bar.close()
     writer.close()
     return out
-
-
-def _write_json(path: Path, data: dict) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(data, indent=1))
-    tmp.replace(path)
 
 
 __all__ = ["CollectConfig", "ScenarioConfig", "collect", "episodes", "dataclasses"]

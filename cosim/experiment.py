@@ -19,12 +19,13 @@ from pathlib import Path
 
 from cosim import vehicle
 from cosim.affordance import ground_truth
+from cosim.atomic import atomic_output
 from cosim.bridge import Bridge, HostPose, HostSpec, SimulationError
 from cosim.config import RunConfig
 from cosim.configio import ConfigError
 from cosim.controller.autopilot import Autopilot
 from cosim.controller.base import Observation
-from cosim.recording import Recorder, atomic_output
+from cosim.recording import Recorder
 from cosim.road import Road
 from cosim.routes import RouteError
 from cosim.sensors import opponents

@@ -1,59 +1,26 @@
 """What a run writes: metrics.json, collisions.csv, config.yaml, trajectories, the run plot.
 
-Output folders are written atomically: everything goes into a hidden sibling folder first, which
-replaces the target only once the run has finished, so a crash or a kill never leaves a
-half-written result where a finished one is expected.
+Output folders are written atomically (cosim.atomic.atomic_output): a crash or a kill never
+leaves a half-written result where a finished one is expected.
 """
 
 from __future__ import annotations
 
-import contextlib
 import csv
 import gzip
 import io
-import json
-import os
-import shutil
-from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
 import yaml
 
+from cosim.atomic import write_json
 from cosim.configio import to_dict
 from cosim.state import HostCommand, Snapshot
 
 KMH_PER_MPS = 3.6  # km/h in one m/s
 COLLISION_COLUMNS = ("t_s", "a", "b", "kind", "rel_speed_mps", "source", "damage")
 TRAJECTORY_COLUMNS = ("t_s", "id", "x_m", "y_m", "yaw_rad", "speed_mps", "length_m", "width_m")
-
-
-@contextlib.contextmanager
-def atomic_output(out_dir: str | Path) -> Iterator[Path]:
-    """Yield a temporary folder that replaces out_dir when the block completes."""
-    out_dir = Path(out_dir)
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out_dir.parent / f".{out_dir.name}.partial-{os.getpid()}"
-    shutil.rmtree(tmp, ignore_errors=True)
-    tmp.mkdir()
-    try:
-        yield tmp
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    if out_dir.exists():
-        old = out_dir.parent / f".{out_dir.name}.old-{os.getpid()}"
-        out_dir.rename(old)
-        tmp.rename(out_dir)
-        shutil.rmtree(old, ignore_errors=True)
-    else:
-        tmp.rename(out_dir)
-
-
-def write_json_atomic(path: Path, data: dict) -> None:
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(json.dumps(data, indent=2) + "\n")
-    tmp.replace(path)
 
 
 def count_lane_changes(road, rows: np.ndarray, step_s: float, settle_s: float = 1.0) -> int:
@@ -136,7 +103,7 @@ class Recorder:
                     (f"{c.t_s:.4f}", c.a, c.b, c.kind, f"{c.rel_speed_mps:.3f}", c.source, c.damage)
                 )
         metrics = self._metrics(status, error, summary, wall_s, scene)
-        write_json_atomic(self.folder / "metrics.json", metrics)
+        write_json(self.folder / "metrics.json", metrics)
         if self.config.output.plot and self.host_rows:
             from cosim.runplot import plot_run
 

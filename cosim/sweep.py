@@ -31,6 +31,7 @@ from typing import Any
 
 import yaml
 
+from cosim.atomic import write_text
 from cosim.config import config_from_dict
 from cosim.configio import ConfigError, to_dict
 from cosim.sweep_spec import Point, Sweep, load_sweep, point_name, value_text
@@ -109,13 +110,7 @@ def write_results(path: Path, sweep: Sweep, metrics: Mapping[str, Mapping[str, A
     writer = csv.writer(buf, lineterminator="\n")
     writer.writerow(header)
     writer.writerows(rows)
-    _write_atomic(path, buf.getvalue())
-
-
-def _write_atomic(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    tmp.write_text(text)
-    tmp.replace(path)
+    write_text(path, buf.getvalue())
 
 
 # ---------------------------------------------------------------- running
@@ -196,9 +191,9 @@ def _save_resolved(sweep: Sweep, out_dir: Path) -> None:
         "grid": sweep.grid,
         "points": [{"name": p.name, "values": dict(p.values)} for p in sweep.points],
     }
-    _write_atomic(out_dir / "sweep.yaml", yaml.safe_dump(resolved, sort_keys=False))
+    write_text(out_dir / "sweep.yaml", yaml.safe_dump(resolved, sort_keys=False))
     base = yaml.safe_dump(to_dict(sweep.base_config), sort_keys=False)
-    _write_atomic(out_dir / "base.yaml", base)
+    write_text(out_dir / "base.yaml", base)
 
 
 def default_workers() -> int:

@@ -38,9 +38,9 @@ def write_failed(
     """A failed point's folder (metrics.json with status "failed", config.yaml, error.txt)."""
     import yaml
 
+    from cosim.atomic import atomic_output, write_json
     from cosim.config import config_from_dict
     from cosim.configio import to_dict
-    from cosim.recording import atomic_output, write_json_atomic
 
     try:
         cfg = config_from_dict(data)
@@ -56,7 +56,7 @@ def write_failed(
             (tmp / "error.txt").write_text(details)
         if salvage is not None and (salvage / "sumo.log").is_file():
             shutil.copy(salvage / "sumo.log", tmp / "sumo.log")
-        write_json_atomic(tmp / "metrics.json", metrics)
+        write_json(tmp / "metrics.json", metrics)
     return metrics
 
 

@@ -3,6 +3,7 @@
 #   cosim train experiments/train_compact.yaml --out runs/train_compact
 data: data/train
 model: compact
+model_kwargs: {widths: [24, 32, 48, 64, 64]}  # 0.4 MB; as accurate here as the wider default
 indicator_set: paper5
 val_fraction: 0.03
 val_every_iters: 2000

@@ -15,7 +15,6 @@ from __future__ import annotations
 import csv
 import json
 import os
-import tempfile
 from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -25,6 +24,7 @@ import numpy as np
 import torch
 from torch.utils.data import Dataset, Sampler
 
+from cosim.atomic import atomic_write
 from cosim.perception.targets import LABEL_NAMES, encode
 
 DATASET_FORMAT = "cosim-frames"
@@ -53,19 +53,6 @@ _RESERVED = {
 
 def shard_name(k: int) -> str:
     return f"frames_{k:05d}.npy"
-
-
-def _atomic_write(path: Path, write: Any, mode: str = "w") -> None:
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, mode) as f:
-            write(f)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def _read_rows(root: Path) -> list[list[str]]:
@@ -159,7 +146,7 @@ class DatasetWriter:
         for r in kept:
             self._tracks.add(r[2])
             self._scenarios.add(r[3])
-        _atomic_write(self.root / LABELS, lambda f: csv.writer(f).writerows([COLUMNS, *kept]))
+        atomic_write(self.root / LABELS, lambda f: csv.writer(f).writerows([COLUMNS, *kept]))
 
     def append(
         self,
@@ -194,7 +181,7 @@ class DatasetWriter:
             return
         name = shard_name(len(self._shards))
         frames = np.stack(self._frames)
-        _atomic_write(self.root / name, lambda f: np.save(f, frames), mode="wb")
+        atomic_write(self.root / name, lambda f: np.save(f, frames), mode="wb")
         labels = self.root / LABELS
         with open(labels, "a", newline="") as f:
             writer = csv.writer(f)
@@ -227,7 +214,7 @@ class DatasetWriter:
             **self.settings,
         }
         text = json.dumps(manifest, indent=2, sort_keys=False)
-        _atomic_write(self.root / MANIFEST, lambda f: f.write(text + "\n"))
+        atomic_write(self.root / MANIFEST, lambda f: f.write(text + "\n"))
         return self.root
 
     def __enter__(self) -> DatasetWriter:
