@@ -5,8 +5,12 @@
 #   AlexNet+   0.034 0.539 6.864 7.048 8.388    GoogLeNet  0.041 0.389 5.190 3.227 5.905
 #   GoogLeNet+ 0.029 0.347 6.055 3.155 5.450    (Angle, toMiddle, D1, D2, D3)
 #   cosim sweep experiments/table1_smae.yaml --out runs/table1
-# On a recorded test set instead: cosim.perception.evaluate.evaluate(checkpoint, data, out)
-# writes smae.json, and `cosim plot out/smae.json` draws it beside Table 1.
+# On the recorded test set instead (the README's Table 1):
+#   cosim collect experiments/collect_test.yaml --out data/test
+#   cosim eval models/compact.pt --data data/test --out runs/eval_compact
+#   cosim plot runs/eval_compact/smae.json
+# The paper's three networks come from experiments/train_{alexnet_plus,googlenet,googlenet_plus}.yaml
+# (GPU jobs at the paper's scale; the README reports short CPU runs under runs/cpu_*).
 description: Table 1, static MAE of AlexNet+, GoogLeNet, GoogLeNet+ (and compact) on the test track
 base: quickstart.yaml
 set:
@@ -19,7 +23,7 @@ set:
   output: {video: false, plot: false}
 grid:
   perception.checkpoint:
-    - models/alexnet_plus.pt
-    - models/googlenet.pt
-    - models/googlenet_plus.pt
+    - runs/cpu_alexnet_plus/model.pt
+    - runs/cpu_googlenet/model.pt
+    - runs/cpu_googlenet_plus/model.pt
     - models/compact.pt
