@@ -129,12 +129,20 @@ class Road:
     # ------------------------------------------------------------------ queries
     def wrap(self, s: np.ndarray | float) -> np.ndarray | float:
         """s folded into [0, length) on a loop; clipped to [0, length] on an open route."""
+        if isinstance(s, (float, int)):  # scalar fast path: plain Python is ~20x faster
+            return s % self.length_m if self.closed else min(max(s, 0.0), self.length_m)
         if self.closed:
             return np.mod(s, self.length_m)
         return np.clip(s, 0.0, self.length_m)
 
     def ds_between(self, s_from: np.ndarray | float, s_to: np.ndarray | float):
         """Signed distance along the road from s_from to s_to (shortest way round on a loop)."""
+        if isinstance(s_from, (float, int)) and isinstance(s_to, (float, int)):
+            delta = s_to - s_from
+            if self.closed:
+                half = self.length_m / 2
+                delta = (delta + half) % self.length_m - half
+            return delta
         delta = np.asarray(s_to) - np.asarray(s_from)
         if self.closed:
             half = self.length_m / 2
@@ -143,6 +151,8 @@ class Road:
 
     def index(self, s: np.ndarray | float) -> np.ndarray:
         """Sample index at or below s."""
+        if isinstance(s, (float, int)):
+            return min(max(int(self.wrap(s) // self.ds_m), 0), len(self.xy) - 1)
         i = np.floor(np.asarray(self.wrap(s)) / self.ds_m).astype(np.int64)
         return np.clip(i, 0, len(self.xy) - 1)
 

@@ -432,8 +432,19 @@ def build_all(specs_dir: str | Path = SPECS_DIR, out_dir: str | Path = NETS_DIR)
 
 
 def shipped_specs(include_variants: bool = True) -> list[TrackSpec]:
-    specs = [load_spec(p) for p in sorted(SPECS_DIR.glob("*.yaml"))]
-    return [v for s in specs for v in s.expanded()] if include_variants else specs
+    return list(_shipped(include_variants, _specs_stamp()))
+
+
+def _specs_stamp() -> tuple:
+    """Changes whenever a spec file does: the cache key of the validated specs."""
+    return tuple((p.name, p.stat().st_mtime_ns) for p in sorted(SPECS_DIR.glob("*.yaml")))
+
+
+@lru_cache(maxsize=4)
+def _shipped(include_variants: bool, stamp: tuple) -> tuple[TrackSpec, ...]:
+    # Loading validates every spec (a geometric check of ~0.04 s each): once per process.
+    specs = [load_spec(SPECS_DIR / name) for name, _ in stamp]
+    return tuple(v for s in specs for v in s.expanded()) if include_variants else tuple(specs)
 
 
 def track_names(include_variants: bool = True) -> list[str]:
