@@ -9,18 +9,16 @@ iteration), so a run resumed from its last checkpoint continues exactly as if ne
 
 out_dir gets: last.pt (periodic, with optimizer state), model.pt (final, weights + meta),
 loss.csv (one row per log_every_iters iterations: the means over those iterations), val.csv
-(when val_fraction > 0) and loss.png (plot_losses).
+(when val_fraction > 0) and loss.png (plot_losses). The recipe and its schedule are
+cosim.perception.train_config, the logs cosim.perception.train_log; their names are importable
+from here as well.
 """
 
 from __future__ import annotations
 
-import csv
-import dataclasses
-import json
 import os
 import time
 from collections.abc import Mapping
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -39,124 +37,25 @@ from cosim.perception.dataset import (
     FrameDataset,
     IterationBatches,
     channel_stats,
-    read_manifest,
     split_indices,
 )
+from cosim.perception.dataset_store import read_manifest
 from cosim.perception.evaluate import run_model, smae
 from cosim.perception.models import (
-    INPUT_SIZES,
     build_model,
     builder_kwargs,
     last_fc_layers,
     takes_input_size,
 )
 from cosim.perception.targets import masked_weighted_mae, per_slot_mae, slots
-
-
-def _recipe(
-    optimizer: str,
-    lr: float,
-    momentum: float,
-    lr_gamma: float,
-    lr_step_iters: int,
-    weight_decay: float,
-    iters_scratch: int,
-    iters_finetune: int,
-) -> dict[str, Any]:
-    return dict(
-        optimizer=optimizer,
-        lr=lr,
-        momentum=momentum,
-        lr_gamma=lr_gamma,
-        lr_step_iters=lr_step_iters,
-        weight_decay=weight_decay,
-        iters_scratch=iters_scratch,
-        iters_finetune=iters_finetune,
-    )
-
-
-# Per-model recipe defaults. The paper (V): GoogLeNets SGD bs 32, m 0.9, lr 0.01 ×0.96 every
-# 32k iterations, 50k (GoogLeNet) / 100k (GoogLeNet+) from scratch + 20k fine-tuning; AlexNet+
-# keeps DeepDriving's solver (×0.9 every 8k, weight decay 5e-4) except m 0.5, one step of 200k.
-# Weight decay 2e-4 is BVLC GoogLeNet's. Compact is ours: AdamW, because on our rendered scenes
-# it reached in 4k iterations what SGD at lr 0.01 or 0.05 had not reached in 4k; 12k + 2k
-# iterations gave the sMAE in the perception report with the validation error still falling.
-# fmt: off
-MODEL_DEFAULTS: dict[str, dict[str, Any]] = {
-    #                        opt      lr    m    gamma  step    decay  scratch  finetune
-    "alexnet_plus":   _recipe("sgd",   0.01, 0.5, 0.9,   8_000, 5e-4, 200_000, 0),
-    "googlenet":      _recipe("sgd",   0.01, 0.9, 0.96, 32_000, 2e-4,  50_000, 20_000),
-    "googlenet_plus": _recipe("sgd",   0.01, 0.9, 0.96, 32_000, 2e-4, 100_000, 20_000),
-    "compact":        _recipe("adamw", 2e-3, 0.9, 0.9,   2_000, 1e-4,  30_000, 5_000),
-}
-# fmt: on
-# Fields that may differ when resuming: they steer the run, not the result.
-RUN_CONTROL = {"device", "num_threads", "num_workers", "log_every_iters", "checkpoint_every_iters",
-               "val_every_iters", "stop_at_iter", "progress"}
-
-
-@dataclass(frozen=True)
-class TrainConfig:
-    """Training recipe. None means "the model's default" (MODEL_DEFAULTS, models.INPUT_SIZES)."""
-
-    model: str = "compact"
-    model_kwargs: Mapping[str, Any] = field(default_factory=dict)
-    indicator_set: str = "paper5"  # paper5 | deepdriving14
-    input_size: tuple[int, int] | None = None  # (H, W) pixels fed to the net
-    batch_size: int = 32  # the paper's bs
-    optimizer: str | None = None  # "sgd" (the paper's) | "adamw" (betas 0.9, 0.999)
-    lr: float | None = None  # initial learning rate; the paper's 0.01
-    lr_gamma: float | None = None  # multiplicative decay ...
-    lr_step_iters: int | None = None  # ... applied every this many iterations of a phase
-    momentum: float | None = None  # SGD only
-    weight_decay: float | None = None  # L2 on weights (not biases / BN), Caffe style
-    iters_scratch: int | None = None  # step 1: whole network
-    iters_finetune: int | None = None  # step 2: zeroed last FC layers only (0 = one-step)
-    aux_loss_weight: float = 0.3  # GoogLeNet auxiliary heads, as in Szegedy et al.
-    normalisation: str = "data"  # per-channel mean/std from the data | "fixed" (0.5, 0.25)
-    val_fraction: float = 0.0  # share of frames (in blocks of 256) held out for validation
-    val_every_iters: int = 1000
-    init_from: str | None = None  # checkpoint whose weights replace the random init
-    seed: int = 0  # weights, data order, dropout
-    device: str = "auto"  # cuda when available, else cpu
-    num_threads: int | None = None  # torch intra-op threads; None = torch's default
-    num_workers: int = 0  # DataLoader worker processes (0: load in the training process)
-    log_every_iters: int = 10
-    checkpoint_every_iters: int = 1000
-    stop_at_iter: int | None = None  # stop (resumably) once this many iterations are done
-    progress: bool = True  # tqdm bar
-
-    def resolved(self) -> TrainConfig:
-        """A copy with every None default filled in for this model."""
-        if self.model not in MODEL_DEFAULTS:
-            raise ValueError(f"unknown model {self.model!r} (known: {sorted(MODEL_DEFAULTS)})")
-        slots(self.indicator_set)  # validates the name
-        if self.normalisation not in ("data", "fixed"):
-            raise ValueError(f"normalisation must be 'data' or 'fixed', not {self.normalisation!r}")
-        if self.optimizer not in (None, "sgd", "adamw"):
-            raise ValueError(f"optimizer must be 'sgd' or 'adamw', not {self.optimizer!r}")
-        defaults = MODEL_DEFAULTS[self.model]
-        filled = {k: v for k, v in defaults.items() if getattr(self, k) is None}
-        size = self.input_size or INPUT_SIZES[self.model]
-        return dataclasses.replace(self, **filled, input_size=(int(size[0]), int(size[1])))
-
-    @property
-    def total_iters(self) -> int:
-        return int(self.iters_scratch or 0) + int(self.iters_finetune or 0)
-
-
-def config_to_dict(config: TrainConfig) -> dict[str, Any]:
-    """Plain JSON-compatible data (tuples become lists), for checkpoints and comparisons."""
-    return json.loads(json.dumps(dataclasses.asdict(config)))
-
-
-def phase_and_lr(config: TrainConfig, it: int) -> tuple[str, float]:
-    """Phase and learning rate of the step that starts after `it` completed iterations."""
-    scratch = it < config.iters_scratch
-    k = it if scratch else it - config.iters_scratch
-    return ("scratch" if scratch else "finetune"), config.lr * config.lr_gamma ** (
-        k // config.lr_step_iters
-    )
+from cosim.perception.train_config import (
+    MODEL_DEFAULTS,
+    RUN_CONTROL,
+    TrainConfig,
+    config_to_dict,
+    phase_and_lr,
+)
+from cosim.perception.train_log import LossLog, _append_row, _truncate_rows, plot_losses
 
 
 def freeze_for_finetune(model: nn.Module, *, zero: bool) -> list[nn.Parameter]:
@@ -207,104 +106,13 @@ def _check_resumable(
         or (phase == "finetune" and old["iters_scratch"] == config.iters_scratch)
     ) and it <= config.total_iters
     free = RUN_CONTROL | ({"iters_scratch", "iters_finetune"} if lengths_ok else set())
-    diff = [f"{k}: {old.get(k)!r} -> {v!r}" for k, v in now.items()
-            if k not in free and old.get(k) != v]
+    diff = [
+        f"{k}: {old.get(k)!r} -> {v!r}" for k, v in now.items() if k not in free and old.get(k) != v
+    ]
     if diff:
         raise ValueError(f"cannot resume with a different config ({'; '.join(diff)})")
     if meta["manifest"] != manifest:
         raise ValueError("cannot resume: the dataset's manifest differs from the checkpoint's")
-
-
-class LossLog:
-    """loss.csv: each row the means over the iterations since the previous row.
-
-    The running sums stay on the training device, so logging costs no per-iteration sync.
-    """
-
-    def __init__(self, path: Path, slot_names: list[str]) -> None:
-        self.path = path
-        maes = [f"mae_{n}" for n in slot_names]
-        self.header = ["iteration", "phase", "loss", "loss_total", *maes, "lr", "wall_s"]
-        self.count = 0
-        self.sums: torch.Tensor | None = None
-
-    def add(self, values: torch.Tensor) -> None:
-        self.count += 1
-        self.sums = values if self.sums is None else self.sums + values
-
-    def write(self, it: int, phase: str, lr: float, wall_s: float) -> float:
-        assert self.sums is not None
-        means = (self.sums / self.count).tolist()
-        _append_row(self.path, self.header, [it, phase, *means, lr, round(wall_s, 3)])
-        self.count, self.sums = 0, None
-        return means[0]
-
-    def state(self) -> list[float] | None:
-        return None if self.sums is None else [float(self.count), *self.sums.tolist()]
-
-    def restore(self, state: list[float] | None, device: torch.device) -> None:
-        if state is not None:
-            self.count = int(state[0])
-            self.sums = torch.tensor(state[1:], dtype=torch.float32, device=device)
-
-
-def _append_row(path: Path, header: list[str], row: list[Any]) -> None:
-    new = not path.exists() or path.stat().st_size == 0
-    with open(path, "a", newline="") as f:
-        writer = csv.writer(f)
-        if new:
-            writer.writerow(header)
-        writer.writerow(row)
-
-
-def _truncate_rows(path: Path, last_iter: int) -> None:
-    """Drop rows logged after the checkpoint we resume from (they will be logged again)."""
-    if path.exists():
-        with open(path, newline="") as f:
-            rows = list(csv.reader(f))
-        with open(path, "w", newline="") as f:
-            csv.writer(f).writerows(rows[:1] + [r for r in rows[1:] if int(r[0]) <= last_iter])
-
-
-def plot_losses(loss_csv: Path, png: Path, block: int = 11) -> None:
-    """Figs. 2–4 of the paper: one panel per phase, the weighted loss and each indicator's MAE
-    (normalised units), every point the mean of `block` consecutive logged rows."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    with open(loss_csv, newline="") as f:
-        rows = list(csv.DictReader(f))
-    phases = [p for p in ("scratch", "finetune") if any(r["phase"] == p for r in rows)]
-    if not phases:
-        return
-    curves = ["loss"] + [k for k in rows[0] if k.startswith("mae_")]
-    fig, axes = plt.subplots(1, len(phases), figsize=(6 * len(phases), 4), squeeze=False)
-    for ax, phase in zip(axes[0], phases, strict=True):
-        sel = [r for r in rows if r["phase"] == phase]
-        n = max(1, len(sel) // block) * block if len(sel) >= block else len(sel)
-        its = np.array([float(r["iteration"]) for r in sel[:n]])
-        for key in curves:
-            y = np.array([float(r[key]) for r in sel[:n]])
-            k = block if n >= block else max(1, n)
-            ax.plot(
-                its.reshape(-1, k)[:, -1],
-                y.reshape(-1, k).mean(axis=1),
-                lw=2.0 if key == "loss" else 1.0,
-                color="k" if key == "loss" else None,
-                label="weighted loss" if key == "loss" else key[4:],
-            )
-        ax.set(
-            title=f"{phase} ({len(sel)} rows)",
-            xlabel="iteration",
-            ylabel="mean absolute error (normalised)",
-        )
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(png, dpi=100)
-    plt.close(fig)
 
 
 def train(
@@ -461,3 +269,17 @@ def train(
             smae_val = smae(outputs, val_set.labels, cfg.indicator_set)
         save_checkpoint(final_path, model.cpu(), meta(smae_val))
     return final_path
+
+
+__all__ = [
+    "MODEL_DEFAULTS",
+    "RUN_CONTROL",
+    "LossLog",
+    "TrainConfig",
+    "config_to_dict",
+    "freeze_for_finetune",
+    "make_optimizer",
+    "phase_and_lr",
+    "plot_losses",
+    "train",
+]
