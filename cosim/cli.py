@@ -154,7 +154,8 @@ def cmd_eval(args: argparse.Namespace) -> int:
 
     result = evaluate(args.checkpoint, args.data, args.out)
     print(Path(args.out) / "smae.md")
-    print(", ".join(f"{k} {result[k]:.3f}" for k in ("angle", "to_middle", "d1", "d2", "d3")))
+    paper = ("angle", "to_middle", "d1", "d2", "d3")  # a 14-indicator model has no toMiddle
+    print(", ".join(f"{k} {result[k]:.3f}" for k in paper if result.get(k) is not None))
     return 0
 
 

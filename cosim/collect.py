@@ -50,6 +50,9 @@ class ScenarioConfig:
     max_speed_kmh: tuple[float, float] = param(
         (50.0, 74.0), "km/h, each episode's Host speed cap is drawn from this range"
     )
+    start_lanes: tuple[int, ...] = param(
+        (-1,), "SUMO lane index the Host starts in, run k taking entry k mod len (-1 = middle)"
+    )
 
 
 DEFAULT_SCENARIOS = {
@@ -122,7 +125,11 @@ def episodes(cfg: CollectConfig) -> list[Episode]:
                             "behaviours": sc.behaviours,
                             "lead_gap_m": sc.lead_gap_m,
                         },
-                        "host": {"max_speed_kmh": vmax, "start_s_m": float(rng.uniform(0, 2000))},
+                        "host": {
+                            "max_speed_kmh": vmax,
+                            "start_s_m": float(rng.uniform(0, 2000)),
+                            "start_lane": sc.start_lanes[k % len(sc.start_lanes)],
+                        },
                         "controller": {
                             "kind": "autopilot",
                             "autopilot": {

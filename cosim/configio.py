@@ -269,7 +269,7 @@ def _source_comments(cls: type) -> dict[str, str]:
     return found
 
 
-def reference_markdown(cls: type, title: str) -> str:
+def reference_markdown(cls: type, title: str, prefix: str = "") -> str:
     """A Markdown table of every key of `cls` (recursively): path, type, default, doc."""
     rows: list[str] = []
 
@@ -294,10 +294,11 @@ def reference_markdown(cls: type, title: str) -> str:
             doc = f.metadata.get("doc") or _source_comments(tp).get(f.name, "")
             if bounds:
                 doc += f" ({', '.join(bounds)})"
-            shown = yaml.safe_dump(to_dict(default), default_flow_style=True).strip()
+            shown = yaml.safe_dump(to_dict(default), default_flow_style=True, width=1 << 20).strip()
             shown = shown.removesuffix("...").strip()
+            doc = doc.replace("|", "\\|")  # a bar inside a cell would split the table row
             rows.append(f"| `{path}` | {_type_name(ftype)} | `{shown}` | {doc} |")
 
-    walk(cls, "")
+    walk(cls, prefix)
     header = f"# {title}\n\n| key | type | default | meaning |\n|---|---|---|---|\n"
     return header + "\n".join(rows) + "\n"

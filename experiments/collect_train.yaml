@@ -20,3 +20,17 @@ scenarios:
     agents: 20
     lane_hop_period_s: 12
     behaviours: {normal: 0.5, aggressive: 0.2, slow: 0.15, zigzag: 0.15}
+  # Following a slow car closely in the outer lanes (what A1-A8 does behind a slow car: ~12 m
+  # at 60 km/h), with lateral wander. Without it the CNN had seen 4 frames with a car < 20 m
+  # ahead in the right lane, read toMiddle 0.7-1.7 m short there and drifted the Host off the
+  # road (runs/qnew, the first shipped candidate).
+  follow_side:
+    runs_per_track: 4
+    duration_s: 100
+    agents: 1
+    behaviours: {leader: 1}
+    lead_gap_m: 12
+    start_lanes: [0, 2]
+    wander_m: 1.0
+    lane_change: false
+    headway_s: 0.6

@@ -64,3 +64,12 @@ def test_episode_plan_is_deterministic() -> None:
     assert [e.key for e in a] == [e.key for e in b]
     assert len(a) == 2 * sum(s.runs_per_track for s in cfg.scenarios.values())
     assert a[0].run == b[0].run
+
+
+def test_start_lanes_cycle_over_a_scenarios_runs() -> None:
+    cfg = load_collect_config(
+        None, ["tracks=[oval]", "scenarios={side: {runs_per_track: 3, start_lanes: [0, 2]}}"]
+    )
+    assert [e.run.host.start_lane for e in episodes(cfg)] == [0, 2, 0]
+    default = load_collect_config(None, ["tracks=[oval]", "scenarios={z: {}}"])
+    assert episodes(default)[0].run.host.start_lane == -1  # the middle lane

@@ -2,6 +2,8 @@ from __future__ import annotations
 
 import csv
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -178,3 +180,21 @@ def test_deepdriving14_evaluation_maps_dists(tiny_data: Path, tmp_path: Path) ->
     assert result["d1"] == result["dist_ll"] and result["d3"] == result["dist_rr"]
     assert result["to_middle"] is None and "fast" in result
     assert "| fast |" in (tmp_path / "eval" / "smae.md").read_text()
+    # The CLI prints the paper's columns the model has (a 14-indicator model has no toMiddle).
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "cosim.cli",
+            "eval",
+            str(path),
+            "--data",
+            str(tiny_data),
+            "--out",
+            str(tmp_path / "cli"),
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr
+    assert "d1 " in done.stdout and "to_middle" not in done.stdout

@@ -71,8 +71,8 @@ RUN_CONTROL = {
 class TrainConfig:
     """Training recipe. None means "the model's default" (MODEL_DEFAULTS, models.INPUT_SIZES)."""
 
-    model: str = "compact"
-    model_kwargs: Mapping[str, Any] = field(default_factory=dict)
+    model: str = "compact"  # registered: alexnet_plus | googlenet | googlenet_plus | compact
+    model_kwargs: Mapping[str, Any] = field(default_factory=dict)  # the builder's keyword args
     indicator_set: str = "paper5"  # paper5 | deepdriving14
     input_size: tuple[int, int] | None = None  # (H, W) pixels fed to the net
     batch_size: int = 32  # the paper's bs
@@ -87,14 +87,14 @@ class TrainConfig:
     aux_loss_weight: float = 0.3  # GoogLeNet auxiliary heads, as in Szegedy et al.
     normalisation: str = "data"  # per-channel mean/std from the data | "fixed" (0.5, 0.25)
     val_fraction: float = 0.0  # share of frames (in blocks of 256) held out for validation
-    val_every_iters: int = 1000
+    val_every_iters: int = 1000  # validation MAE (val.csv) this often
     init_from: str | None = None  # checkpoint whose weights replace the random init
     seed: int = 0  # weights, data order, dropout
     device: str = "auto"  # cuda when available, else cpu
     num_threads: int | None = None  # torch intra-op threads; None = torch's default
     num_workers: int = 0  # DataLoader worker processes (0: load in the training process)
-    log_every_iters: int = 10
-    checkpoint_every_iters: int = 1000
+    log_every_iters: int = 10  # one loss.csv row (means) per this many iterations
+    checkpoint_every_iters: int = 1000  # last.pt this often: what a resume starts from
     stop_at_iter: int | None = None  # stop (resumably) once this many iterations are done
     progress: bool = True  # tqdm bar
 
