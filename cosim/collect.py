@@ -44,6 +44,9 @@ class ScenarioConfig:
     behaviours: dict[str, float] = param({"normal": 1.0}, "Agent profile shares")
     lead_gap_m: float | None = param(None, "m: a lead car starts this far ahead (follow)")
     wander_m: float = param(0.5, "m, amplitude of the Host's lateral zigzag", min=0)
+    wander_period_s: float = param(
+        8.0, "s, mean period of the zigzag (shorter: larger headings)", min=0.5
+    )
     lane_hop_period_s: float = param(0.0, "s; > 0: the Host hops to another lane this often")
     lane_change: bool = param(True, "the Host overtakes slower cars")
     headway_s: float = param(1.2, "s, the Host's time gap to the car ahead", min=0.1)
@@ -134,6 +137,7 @@ def episodes(cfg: CollectConfig) -> list[Episode]:
                             "kind": "autopilot",
                             "autopilot": {
                                 "zigzag_amplitude_m": sc.wander_m,
+                                "zigzag_period_s": sc.wander_period_s,
                                 "lane_hop_period_s": sc.lane_hop_period_s,
                                 "lane_change": sc.lane_change,
                                 "headway_s": sc.headway_s,

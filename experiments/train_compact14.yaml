@@ -1,5 +1,6 @@
-# The DeepDriving baseline's perception: the compact network trained on all fourteen indicators
-# (the paper's "AlexNet+14", on our CPU network), same data and recipe as train_compact.yaml.
+# Stage 1 of the DeepDriving baseline's perception (stage 2: train_compact14_v2.yaml): the
+# compact network on all fourteen indicators (the paper's "AlexNet+14"), same data and recipe
+# as train_compact.yaml.
 #   cosim train experiments/train_compact14.yaml --out runs/train_compact14
 data: data/train
 model: compact

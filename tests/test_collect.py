@@ -68,8 +68,11 @@ def test_episode_plan_is_deterministic() -> None:
 
 def test_start_lanes_cycle_over_a_scenarios_runs() -> None:
     cfg = load_collect_config(
-        None, ["tracks=[oval]", "scenarios={side: {runs_per_track: 3, start_lanes: [0, 2]}}"]
-    )
+        None,
+        ["tracks=[oval]", "scenarios={side: {runs_per_track: 3, start_lanes: [0, 2], "
+         "wander_period_s: 4}}"],
+    )  # fmt: skip
     assert [e.run.host.start_lane for e in episodes(cfg)] == [0, 2, 0]
+    assert episodes(cfg)[0].run.controller.autopilot.zigzag_period_s == 4.0
     default = load_collect_config(None, ["tracks=[oval]", "scenarios={z: {}}"])
     assert episodes(default)[0].run.host.start_lane == -1  # the middle lane
