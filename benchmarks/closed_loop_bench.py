@@ -22,27 +22,39 @@ SHIPPED = Path(__file__).resolve().parent.parent / "models" / "compact.pt"
 
 
 class NullRecorder:
-    """Records nothing: the loop's own cost, without output."""
+    """Records nothing but the time of each step: the loop's own cost, without output."""
 
     def __init__(self) -> None:
         self.steps = 0
+        self.first_s = self.last_s = 0.0
 
     def path(self, name: str) -> str:
         return os.devnull
 
     def record(self, snap, car, command) -> None:
+        # The first record comes after SUMO has started and the perception is set up.
+        self.last_s = time.perf_counter()
+        if not self.steps:
+            self.first_s = self.last_s
         self.steps += 1
 
 
 def loop_cost(overrides: list[str], seconds: float) -> dict:
-    """Wall time per step of `simulate` for `seconds` of simulated driving."""
+    """`simulate` for `seconds` of simulated driving: the steady per-step cost (first to last
+    step) and the start-up before the first step (SUMO, the perception's set-up: for the CNN,
+    importing torch, loading and tracing the model)."""
     cfg = config_from_dict({}, [*overrides, f"duration_s={seconds}", "output.plot=false"])
     scene = prepare(cfg)
     recorder = NullRecorder()
     t0 = time.perf_counter()
     simulate(scene, recorder)
     wall = time.perf_counter() - t0
-    return {"step_us": wall / recorder.steps * 1e6, "rtf": recorder.steps * cfg.step_s / wall}
+    steady = (recorder.last_s - recorder.first_s) / max(recorder.steps - 1, 1)
+    return {
+        "step_us": steady * 1e6,
+        "startup_s": recorder.first_s - t0,
+        "rtf_whole_run": recorder.steps * cfg.step_s / wall,
+    }
 
 
 def sumo_costs(agents: int, steps: int) -> dict:
@@ -80,18 +92,24 @@ def run(seconds: float, repeats: int, agents: int = 20) -> dict:
 
     torch.set_num_threads(1)  # one core, as the target says
     rows: dict[str, list[float]] = {}
+    startup: dict[str, list[float]] = {}
     steps = int(seconds * 30)
     for _ in range(repeats):
         sumo = sumo_costs(agents, steps)
         rows.setdefault("bare SUMO", []).append(sumo["bare_us"])
         rows.setdefault("bridge step", []).append(sumo["bridge_us"])
         base = [f"agents.count={agents}", "controller.kind=a1a8"]
-        rows.setdefault("loop, oracle", []).append(
-            loop_cost([*base, "perception.kind=oracle"], seconds)["step_us"]
-        )
+        loops = {"loop, oracle": [*base, "perception.kind=oracle"]}
         if SHIPPED.is_file():
-            cnn = [*base, "perception.kind=cnn", f"perception.checkpoint={SHIPPED}"]
-            rows.setdefault("loop, CNN 15 Hz", []).append(loop_cost(cnn, seconds)["step_us"])
+            loops["loop, CNN 15 Hz"] = [
+                *base,
+                "perception.kind=cnn",
+                f"perception.checkpoint={SHIPPED}",
+            ]
+        for name, overrides in loops.items():
+            cost = loop_cost(overrides, seconds)
+            rows.setdefault(name, []).append(cost["step_us"])
+            startup.setdefault(name, []).append(cost["startup_s"])
     step_s = 1 / 30
     out = {}
     for name, values in rows.items():
@@ -100,14 +118,18 @@ def run(seconds: float, repeats: int, agents: int = 20) -> dict:
     bare = out["bare SUMO"]["step_us"]
     for row in out.values():
         row["x_bare"] = row["step_us"] / bare
+    for name, values in startup.items():
+        out[name]["startup_s"] = statistics.median(values)
     return {"agents": agents, "seconds": seconds, "rows": out}
 
 
 def report(result: dict) -> None:
-    print(f"closed loop, {result['agents']} agents, medians of {result['seconds']:g} s runs")
-    print(f"{'':<18}{'µs/step':>10}{'× bare':>8}{'× real time':>13}")
+    print(f"closed loop, {result['agents']} agents, medians of {result['seconds']:g} s runs "
+          "(steady per-step cost; start-up before the first step apart)")  # fmt: skip
+    print(f"{'':<18}{'µs/step':>10}{'× bare':>8}{'× real time':>13}{'start-up s':>12}")
     for name, r in result["rows"].items():
-        print(f"{name:<18}{r['step_us']:>10.0f}{r['x_bare']:>8.2f}{r['rtf']:>13.1f}")
+        up = f"{r['startup_s']:>12.2f}" if "startup_s" in r else ""
+        print(f"{name:<18}{r['step_us']:>10.0f}{r['x_bare']:>8.2f}{r['rtf']:>13.1f}{up}")
 
 
 def main() -> None:

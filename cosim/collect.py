@@ -54,7 +54,7 @@ class ScenarioConfig:
         (50.0, 74.0), "km/h, each episode's Host speed cap is drawn from this range"
     )
     start_lanes: tuple[int, ...] = param(
-        (-1,), "SUMO lane index the Host starts in, run k taking entry k mod len (-1 = middle)"
+        (-1,), "host.start_lane of run k: entry k mod len (-1 = the middle lane, -2 = the leftmost)"
     )
 
 

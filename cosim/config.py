@@ -56,7 +56,9 @@ class AgentsConfig:
 class HostConfig:
     max_speed_kmh: float = param(74.0, "km/h, the Host's speed cap (the paper: 74)", min=1)
     start_s_m: float = param(0.0, "m along the route where the Host's centre starts", min=0)
-    start_lane: int = param(-1, "SUMO lane index to start in (0 = rightmost); -1 = middle lane")
+    start_lane: int = param(
+        -1, "SUMO lane index to start in (0 = rightmost); -1 = the middle lane, -2 = the leftmost"
+    )
     start_speed_kmh: float = param(40.0, "km/h at the start", min=0)
     car: CarParams = param(CarParams(), "the Host's car model (cosim.vehicle)")
 

@@ -17,6 +17,8 @@ import time
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+import cv2
+
 from cosim import vehicle
 from cosim.affordance import ground_truth
 from cosim.atomic import atomic_output
@@ -65,7 +67,7 @@ def prepare(cfg: RunConfig) -> Scene:
     names = assign_profiles(cfg.agents.count, cfg.agents.behaviours, profiles, cfg.seed)
     start_s = float(road.wrap(cfg.host.start_s_m))
     lanes = int(road.lane_count[int(road.index(start_s))])
-    lane = lanes // 2 if cfg.host.start_lane < 0 else cfg.host.start_lane
+    lane = {-1: lanes // 2, -2: lanes - 1}.get(cfg.host.start_lane, cfg.host.start_lane)
     if not 0 <= lane < lanes:
         raise ConfigError(f"host.start_lane: {lane} is not a lane here (0..{lanes - 1})")
     car = cfg.host.car
@@ -150,9 +152,7 @@ class DynamicError:
 
     def add(self, perceived, snap, road: Road) -> None:
         true5, true14 = ground_truth(snap, road)
-        est, true = (
-            (perceived.fourteen, true14) if self.fourteen else (perceived.five, true5)
-        )
+        est, true = (perceived.fourteen, true14) if self.fourteen else (perceived.five, true5)
         truth = true.as_dict()
         for name, value in est.as_dict().items():
             if name != "fast":
@@ -182,6 +182,10 @@ def simulate(scene: Scene, recorder: Recorder) -> dict:
     cfg, road = scene.config, scene.road
     car_params = cfg.host.car
     max_speed = cfg.host.max_speed_kmh / KMH_PER_MPS
+    # One core per run (sweeps run one process per core): at these image sizes OpenCV's
+    # thread pool only adds hand-offs, and its idle threads slow the CNN beside it (measured:
+    # render 0.87 -> 0.51 ms, predict 1.40 -> 0.98 ms at 140x105).
+    cv2.setNumThreads(1)
     driver = make_driver(cfg)
     perception = make_perception(cfg, road)
     errors = DynamicError(fourteen=cfg.controller.kind == "deepdriving")

@@ -26,7 +26,8 @@ from cosim.configio import ConfigError  # noqa: E402
 DEFAULT_X = "agents.count"
 DEFAULT_GROUPS = ("network", "controller.kind")
 DEFAULT_FIGURES = {
-    "damage": ("Damage against traffic density", ("damage_host", "damage_agents")),
+    # laps beside damage: a run that ended early (the Host left the road) had less time to collide
+    "damage": ("Damage against traffic density", ("damage_host", "damage_agents", "laps")),
     "contacts": ("Contacts against traffic density", ("collisions_total", "collisions_host")),
 }
 LABELS = {
@@ -35,7 +36,7 @@ LABELS = {
     "damage_agents": "Agents' damage (points, all Agents)",
     "collisions_total": "contacts, all cars (count)",
     "collisions_host": "contacts involving the Host (count)",
-    "laps": "laps driven",
+    "laps": "laps driven (1 = the run finished)",
     "mean_speed_kmh": "Host mean speed (km/h)",
     "wall_time_s": "wall time of a run (s)",
     "dmae_angle": "dMAE Angle (rad)",

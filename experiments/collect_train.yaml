@@ -1,8 +1,13 @@
-# Training data for the shipped compact CNN: the paper's three scenarios on the seven training
-# tracks, appearance randomised per episode (and every 30 s). About 113,000 frames at 140x105.
-# In traffic the Host also hops to another free lane every ~12 s, so the CNN sees traffic from
-# every lane (A1-A8 keeps right; a CNN that only saw the middle lane mislabels lanes there).
+# Training data for the shipped compact CNNs: the paper's three scenarios (zigzag, follow,
+# traffic) and our follow_side on the seven training tracks, appearance randomised per episode
+# (and every 30 s): 77 episodes, 155,400 frames at 140x105. In traffic the
+# Host also hops to another free lane every ~12 s, so the CNN sees traffic from every lane
+# (A1-A8 keeps right; a CNN that only saw the middle lane mislabels lanes there).
 #   cosim collect experiments/collect_train.yaml --out data/train
+# models/README.md tells how the shipped models' data grew from the first scenarios and tracks.
+# The tracks default to the seven 3-lane training tracks. Adding oval_2lane, oval_4lane,
+# esses_2lane and esses_4lane (models/README.md, "tried") took a CNN further on 2- and 4-lane
+# roads but cost A1-A8 contacts on the 3-lane test track.
 scenarios:
   zigzag: {runs_per_track: 2, duration_s: 150, wander_m: 1.5, lane_hop_period_s: 8}
   follow:
@@ -30,7 +35,7 @@ scenarios:
     agents: 1
     behaviours: {leader: 1}
     lead_gap_m: 12
-    start_lanes: [0, 2]
+    start_lanes: [0, -2]  # the rightmost and the leftmost lane
     wander_m: 1.0
     lane_change: false
     headway_s: 0.6

@@ -1,7 +1,7 @@
-# The shipped models/compact.pt, stage 2: runs/train_compact (stage 1: train_compact.yaml)
-# trained on for 5k + 1.5k iterations on data/train_v2 = data/train plus the "follow_side" scenario of
-# experiments/collect_train.yaml (close following in the outer lanes), collected by resuming a
-# hard-linked copy of data/train with that scenario added:
+# The shipped models/compact.pt, stage 2 of 2: runs/train_compact (stage 1:
+# train_compact.yaml) trained on for 5k + 1.5k iterations on data/train_v2 = data/train plus
+# the follow_side scenario of experiments/collect_train.yaml (close following in the outer
+# lanes), collected by resuming a hard-linked copy of data/train:
 #   cp -al data/train data/train_v2 && cosim collect experiments/collect_train.yaml --out data/train_v2
 #   cosim train experiments/train_compact_v2.yaml --out runs/train_compact_v2
 data: data/train_v2
