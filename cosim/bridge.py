@@ -30,6 +30,11 @@ from cosim.state import Snapshot, VehicleState
 from cosim.traffic import AgentPlacement, vehicle_size, vtypes_xml
 
 HOST_ID = "host"
+# m, moveToXY's search radius for the lane to map the Host onto. SUMO's default of 100 m makes
+# it look at every lane in that radius (measured: 140-165 µs a call); a Host on the road is
+# within ~2 m of a lane centreline, and 5 m costs 75-105 µs. Beyond it, keepRoute=2 places
+# the car off the network, where the run ends anyway (it left the road).
+MOVE_MATCH_RADIUS_M = 5.0
 
 
 class SimulationError(RuntimeError):
@@ -214,7 +219,8 @@ class Bridge:
                     host_pose.x_m, host_pose.y_m, host_pose.yaw_rad, self.host.length_m
                 )
                 vehicle.setSpeed(HOST_ID, host_pose.speed_mps)  # what followers react to
-                vehicle.moveToXY(HOST_ID, "", -1, fx, fy, sumo_angle_from_yaw(host_pose.yaw_rad), 2)
+                angle = sumo_angle_from_yaw(host_pose.yaw_rad)
+                vehicle.moveToXY(HOST_ID, "", -1, fx, fy, angle, 2, MOVE_MATCH_RADIUS_M)
                 self._host_pose = host_pose
             libsumo.simulationStep()
             self._step += 1
