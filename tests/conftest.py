@@ -21,3 +21,15 @@ def test_road() -> Road:
     from cosim.tracks import resolve_network
 
     return Road.from_net(resolve_network("test"))
+
+
+@pytest.fixture(scope="module")
+def one_torch_thread():
+    """One intra-op thread: on a shared 2-core machine torch's 2-thread barriers stall for
+    seconds per op (measured 13.8 s vs 1.8 s for the GoogLeNet checks)."""
+    import torch
+
+    before = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(before)

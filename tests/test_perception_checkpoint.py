@@ -8,15 +8,7 @@ import torch
 from cosim.perception.checkpoint import load_checkpoint, read_checkpoint, save_checkpoint
 from cosim.perception.models import build_model
 
-
-@pytest.fixture(autouse=True, scope="module")
-def _one_thread():
-    """One intra-op thread: on a shared 2-core machine torch's 2-thread barriers stall for
-    seconds per op (measured 13.8 s vs 1.8 s for the GoogLeNet checks)."""
-    before = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(before)
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
 
 
 META = {

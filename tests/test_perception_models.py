@@ -12,15 +12,7 @@ from cosim.perception.models import (
 )
 from cosim.perception.targets import masked_weighted_mae
 
-
-@pytest.fixture(autouse=True, scope="module")
-def _one_thread():
-    """One intra-op thread: on a shared 2-core machine torch's 2-thread barriers stall for
-    seconds per op (measured 13.8 s vs 1.8 s for the GoogLeNet checks)."""
-    before = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(before)
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
 
 
 def _loss(model: torch.nn.Module, x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
