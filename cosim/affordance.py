@@ -216,8 +216,22 @@ def _nearest_per_lane(t: _Tables, host: VehicleState, agents, reach_m: float) ->
 
 
 # ---------------------------------------------------------------------- the two sets
+# The last (snapshot, road, result): a step asks for the same Snapshot's truth up to three
+# times (perception, dMAE, video); Snapshots are frozen, so identity is a safe key.
+_last: tuple[Snapshot, Road, tuple[Indicators, DeepDrivingIndicators]] | None = None
+
+
 def ground_truth(snap: Snapshot, road: Road) -> tuple[Indicators, DeepDrivingIndicators]:
     """Both indicator sets of the Snapshot's Host (raises ValueError without a Host)."""
+    global _last
+    if _last is not None and _last[0] is snap and _last[1] is road:
+        return _last[2]
+    result = _ground_truth(snap, road)
+    _last = (snap, road, result)
+    return result
+
+
+def _ground_truth(snap: Snapshot, road: Road) -> tuple[Indicators, DeepDrivingIndicators]:
     host = snap.host
     if host is None:
         raise ValueError("the snapshot has no Host")
