@@ -26,7 +26,7 @@ import libsumo
 
 from cosim.damage import ContactTracker
 from cosim.road import Road
-from cosim.state import Snapshot, VehicleState
+from cosim.state import Snapshot, VehicleState, vehicle_state
 from cosim.traffic import AgentPlacement, vehicle_size, vtypes_xml
 
 HOST_ID = "host"
@@ -266,7 +266,7 @@ class Bridge:
                 x, y, yaw, speed = pose.x_m, pose.y_m, pose.yaw_rad, pose.speed_mps
                 s, d = road.project_one(x, y, self._host_s)
                 self._host_s = s
-                host = VehicleState(vid, x, y, yaw, speed, length, width, edge, lane_index, s, d)
+                host = vehicle_state(vid, x, y, yaw, speed, length, width, edge, lane_index, s, d)
                 continue
             fx, fy = vehicle.getPosition(vid)
             yaw = yaw_from_sumo_angle(vehicle.getAngle(vid))
@@ -279,7 +279,7 @@ class Bridge:
                 if closed:
                     s %= loop_m
                 d = ref.offset_m + vehicle.getLateralLanePosition(vid)
-            state = VehicleState(
+            state = vehicle_state(
                 vid, x, y, yaw, vehicle.getSpeed(vid), length, width, edge, lane_index, s, d
             )
             if vid == HOST_ID:

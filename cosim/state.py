@@ -31,6 +31,23 @@ class VehicleState:
     d_m: float
 
 
+_SLOT_SETTERS = tuple(VehicleState.__dict__[f].__set__ for f in VehicleState.__match_args__)
+_new_object = object.__new__
+
+
+def vehicle_state(*values) -> VehicleState:
+    """VehicleState(*values) (all eleven fields, in order) for the bridge's per-step loop.
+
+    A frozen dataclass's __init__ sets each field through object.__setattr__ (3.6 µs for
+    eleven fields, 75 µs per step for 21 cars); writing the slots directly takes 1.0 µs. The
+    result is an ordinary, still frozen VehicleState.
+    """
+    state = _new_object(VehicleState)
+    for set_field, value in zip(_SLOT_SETTERS, values, strict=True):
+        set_field(state, value)
+    return state
+
+
 @dataclass(frozen=True, slots=True)
 class Contact:
     """One contact episode between two cars, reported on the step it began.
