@@ -7,6 +7,7 @@ from cosim.perception.models import (
     INPUT_SIZES,
     MODELS,
     build_model,
+    fold_input_normalisation,
     fuse_for_inference,
     last_fc_layers,
 )
@@ -88,6 +89,23 @@ def test_compact_fused_inference_matches() -> None:
         )
     params = sum(p.numel() for p in model.parameters())
     assert params * 4 < 3e6  # ≤ 3 MB of float32 weights
+
+
+def test_input_normalisation_folds_into_an_unpadded_stem_only() -> None:
+    torch.manual_seed(0)
+    model = build_model("compact", stem="patch4", widths=(16, 32, 48, 64, 64)).eval()
+    scale, shift = torch.tensor([0.015, 0.017, 0.02]), torch.tensor([-2.0, -2.3, -2.4])
+    raw = torch.randint(0, 256, (2, 3, 105, 140)).float()
+    with torch.inference_mode():
+        expected = model(raw * scale.view(1, 3, 1, 1) + shift.view(1, 3, 1, 1))
+    folded = fuse_for_inference(model)
+    assert fold_input_normalisation(folded, scale, shift)
+    with torch.inference_mode():
+        torch.testing.assert_close(folded(raw), expected, atol=1e-5, rtol=1e-4)
+    padded = fuse_for_inference(build_model("compact"))  # conv5: 2 px of padding
+    before = padded.features[0].weight.clone()
+    assert not fold_input_normalisation(padded, scale, shift)
+    assert torch.equal(padded.features[0].weight, before)
 
 
 def test_unknown_model() -> None:

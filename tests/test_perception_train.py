@@ -15,7 +15,7 @@ from cosim.perception.checkpoint import load_checkpoint, read_checkpoint, save_c
 from cosim.perception.dataset import DatasetWriter
 from cosim.perception.evaluate import Predictor, evaluate
 from cosim.perception.models import build_model
-from cosim.perception.targets import LABEL_NAMES, PAPER5_NAMES
+from cosim.perception.targets import LABEL_NAMES, PAPER5_NAMES, decode
 from cosim.perception.train import TrainConfig, phase_and_lr, train
 
 pytestmark = pytest.mark.usefixtures("one_torch_thread")
@@ -102,6 +102,24 @@ def test_train_writes_log_checkpoint_and_evaluates(tiny_data: Path, tmp_path: Pa
     assert many["d1"].shape == (2,) and many["d1"][1] == pytest.approx(one["d1"], abs=1e-4)
     big = predictor.predict(np.zeros((60, 80, 3), np.uint8))  # resized to 30×40
     assert 0.0 <= big["d3"] <= 75.0
+
+
+def test_predictor_with_the_normalisation_in_the_stem_matches_the_model(
+    tiny_data: Path, tmp_path: Path
+) -> None:
+    kwargs = {"widths": [8, 8, 16], "hidden": 16, "stem": "patch4"}
+    final = train(TrainConfig(**TINY | {"model_kwargs": kwargs}), tiny_data, tmp_path / "p4")
+    predictor = Predictor(final, num_threads=1)
+    assert predictor._raw_input  # patch4 has no padding: normalisation folded into it
+    model, meta = load_checkpoint(final)
+    frames = np.load(tiny_data / "frames_00000.npy")[:3]
+    with torch.inference_mode():
+        x = torch.from_numpy(np.stack([predictor.normaliser.chw(f) for f in frames]))
+        expected = decode(model.eval()(x).numpy(), meta["indicator_set"])
+    for k, frame in enumerate(frames):
+        got = predictor.predict(frame)
+        for name, value in got.items():
+            assert value == pytest.approx(expected[name][k], abs=1e-4), name
 
 
 def _comparable(rows: list[dict[str, str]]) -> list[dict[str, str]]:

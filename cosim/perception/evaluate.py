@@ -22,7 +22,7 @@ from torch.utils.data import DataLoader
 
 from cosim.perception.checkpoint import load_checkpoint, update_meta
 from cosim.perception.dataset import FrameDataset, Normaliser
-from cosim.perception.models import fuse_for_inference
+from cosim.perception.models import fold_input_normalisation, fuse_for_inference
 from cosim.perception.targets import (
     DEEPDRIVING_TO_PAPER,
     DIST_CAP_M,
@@ -203,10 +203,12 @@ class Predictor:
         self.input_size = tuple(meta["input_size"])
         self.normaliser = Normaliser(self.input_size, meta["mean"], meta["std"])
         model = fuse_for_inference(model)
-        model = model.to(self.device, memory_format=torch.channels_last).eval()
-        self.model = _frozen(model, tuple(meta["input_size"]), self.device)
         self._scale = torch.from_numpy(self.normaliser.scale)
         self._shift = torch.from_numpy(self.normaliser.shift)
+        # Where the stem allows it the normalisation lives in its weights: one op less per frame.
+        self._raw_input = fold_input_normalisation(model, self._scale, self._shift)
+        model = model.to(self.device, memory_format=torch.channels_last).eval()
+        self.model = _frozen(model, tuple(meta["input_size"]), self.device)
         h, w = self.input_size
         # An (h, w, 3) float buffer viewed as a 1×3×h×w channels_last tensor: no transpose copy.
         self._hwc = torch.empty((h, w, 3), dtype=torch.float32)
@@ -215,11 +217,14 @@ class Predictor:
 
     def _fill(self, image_bgr: np.ndarray, out_hwc: torch.Tensor) -> None:
         """Resize and normalise one frame into an (h, w, 3) float tensor in place (torch's
-        in-place ops take half the time of numpy's here: 0.22 vs 0.55 ms at 210×280)."""
+        in-place ops take half the time of numpy's here: 0.22 vs 0.55 ms at 210×280); only
+        resize and convert where the model's stem holds the normalisation."""
         resized = self.normaliser.resize(image_bgr)
         if not resized.flags.writeable:  # torch.from_numpy warns on read-only arrays
             resized = resized.copy()
-        out_hwc.copy_(torch.from_numpy(resized)).mul_(self._scale).add_(self._shift)
+        out_hwc.copy_(torch.from_numpy(resized))
+        if not self._raw_input:
+            out_hwc.mul_(self._scale).add_(self._shift)
 
     def predict(self, image_bgr: np.ndarray) -> dict[str, float]:
         """One frame → {indicator name: value in radians / metres}."""

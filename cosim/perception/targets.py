@@ -23,6 +23,7 @@ outside them.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -163,7 +164,19 @@ def decode(outputs: np.ndarray | torch.Tensor, set_name: str) -> dict[str, np.nd
     y = np.asarray(outputs, dtype=np.float64)
     if y.shape[-1] != NUM_OUTPUTS:
         raise ValueError(f"expected outputs with last dimension {NUM_OUTPUTS}, got {y.shape}")
-    return {s.name: s.decode(y[..., s.index]) for s in slots(set_name)}
+    names, index, offset, scale, lo, hi = _decode_table(set_name)
+    # Slot.decode for every slot at once: one clip over (..., k) instead of k (the closed loop
+    # decodes one frame per perception step; per-slot numpy calls cost ~13 µs each).
+    x = np.clip((y[..., index] - offset) / scale, lo, hi)
+    return {name: x[..., k] for k, name in enumerate(names)}
+
+
+@functools.cache
+def _decode_table(set_name: str) -> tuple:
+    """(names, index, offset, scale, lo, hi) of a set's slots, as arrays in slot order."""
+    used = slots(set_name)
+    columns = [np.array([getattr(s, f) for s in used]) for f in ("offset", "scale", "lo", "hi")]
+    return (tuple(s.name for s in used), np.array([s.index for s in used]), *columns)
 
 
 def loss_mask(set_name: str) -> np.ndarray:

@@ -16,6 +16,7 @@ from cosim.perception.models.compact import (
     COMPACT_INPUT_SIZE,
     CompactNet,
     compact,
+    fold_input_normalisation,
     fuse_for_inference,
 )
 from cosim.perception.models.googlenet import (
@@ -87,6 +88,7 @@ __all__ = [
     "build_model",
     "builder_kwargs",
     "compact",
+    "fold_input_normalisation",
     "fuse_for_inference",
     "googlenet",
     "googlenet_plus",

@@ -1,20 +1,24 @@
 """CompactNet: our CPU default, a small strided-conv regressor for the closed loop.
 
-Budget: the closed loop allows about 1 ms per frame for the CNN on one core, so the network is
-five stride-2 conv + BN + ReLU stages (24, 32, 64, 96, 96 channels; no pooling layers; a 5×5
-stem, then 3×3) on a 105×140 input (H×W: the 210×280 camera image halved with INTER_AREA, which
-keeps the 4:3 view, a 0.15 m lane marking about 1 px wide at 20 m and a 1.8 m car 3 px wide at
-75 m), then flatten → FC 256 → FC 14 → sigmoid. The last conv map (96×4×5) keeps a coarse layout
-of the view — which lane a car is in and how far up the image it sits — so the FC layers can read
-distances from it; a global average pool would throw exactly that away.
+Stride-2 conv + BN + ReLU stages (no pooling layers) on a 105×140 input (H×W: the camera
+renders at that size for the CNN, which keeps the 4:3 view, a 0.15 m lane marking about 1 px
+wide at 20 m and a 1.8 m car 3 px wide at 75 m), then flatten → FC 256 → FC 14 → sigmoid. The
+last conv map keeps a coarse layout of the view — which lane a car is in and how far up the
+image it sits — so the FC layers can read distances from it; a global average pool would
+throw exactly that away.
 
-Measured on this 2-core Xeon (AVX-512), batch 1, torch.set_num_threads(1), inference_mode:
-0.73 ms fused + channels_last (1.09 ms as built); 661 k parameters, 2.65 MB of float32. The
-full-resolution alternative (stem="patch4": a 4×4/4 conv on 210×280, same cost) trained worse
-on our rendered scenes (D2 5.46 m against 4.76 m after 7k iterations), so it is not the default.
+The stem sets the cost. The shipped model (models/compact.pt) uses stem="patch4", a 4×4
+stride-4 conv, with widths (16, 32, 48, 64, 64): 186 k parameters, 0.23 ms a frame. The
+first shipped model used the 5×5 stride-2 "conv5" stem with widths (24, 32, 48, 64, 64):
+419 k parameters, 0.68 ms. Both figures are batch 1 on this 2-core Xeon with
+torch.set_num_threads(1), inference_mode, BN folded and channels_last. In 4,000-iteration
+trials on data/train, patch4 reached a validation loss of 0.0121 and conv5 0.0131. Time
+goes with the size of the first feature maps, not with the channel count: (53, 70) after
+conv5 against (26, 35) after patch4.
 
 At inference, `fuse_for_inference` folds every BatchNorm into its convolution (fewer kernels
-per frame) and returns a copy in eval mode.
+per frame) and returns a copy in eval mode; `fold_input_normalisation` moves the input's
+per-channel normalisation into an unpadded stem.
 """
 
 from __future__ import annotations
@@ -38,9 +42,10 @@ def _stage(cin: int, cout: int, kernel: int, stride: int, padding: int) -> list[
     ]
 
 
-# Stems: "patch4" = 4×4 stride-4 conv (non-overlapping patches: sees every full-resolution pixel
-# at the cost of a 5×5/2 conv on a quarter of them); "conv5" = 5×5 stride-2 conv.
-STEMS = {"patch4": (4, 4, 0), "conv5": (5, 2, 2)}
+# Stems, (kernel, stride, padding): "patch4" = 4×4 stride-4 conv (non-overlapping patches);
+# "conv8s4" = 8×8 stride-4 conv (overlapping patches: each pixel seen by four); "conv5" = 5×5
+# stride-2 conv.
+STEMS = {"patch4": (4, 4, 0), "conv8s4": (8, 4, 2), "conv5": (5, 2, 2)}
 
 
 class CompactNet(nn.Module):
@@ -115,6 +120,25 @@ def fuse_for_inference(model: nn.Module) -> nn.Module:
     return model
 
 
+def fold_input_normalisation(model: nn.Module, scale: torch.Tensor, shift: torch.Tensor) -> bool:
+    """Fold a per-channel input map x·scale + shift into a CompactNet's stem, in place.
+
+    Exact only for a stem without padding (a padded conv would see the zeros of raw-pixel
+    space where the model was trained on the zeros of normalised space), so it is done for
+    those alone. True when folded: the model then takes raw 0..255 pixels.
+    """
+    stem = model.features[0] if isinstance(model, CompactNet) else None
+    if not isinstance(stem, nn.Conv2d) or any(stem.padding) or stem.groups != 1:
+        return False
+    with torch.no_grad():
+        weight = stem.weight.clone()
+        bias = stem.bias.clone() if stem.bias is not None else torch.zeros(stem.out_channels)
+        # conv(x·s + t) = conv'(x) with w' = w·s (per input channel), b' = b + Σ w·t.
+        stem.weight.copy_(weight * scale.view(1, -1, 1, 1))
+        stem.bias = nn.Parameter(bias + (weight * shift.view(1, -1, 1, 1)).sum(dim=(1, 2, 3)))
+    return True
+
+
 def compact(
     *,
     num_outputs: int = 14,
@@ -124,7 +148,7 @@ def compact(
     stem: str = COMPACT_STEM,
     input_size: tuple[int, int] = COMPACT_INPUT_SIZE,
 ) -> CompactNet:
-    """Our CPU net (661 k parameters, 2.65 MB). Default input 105×140 (H×W)."""
+    """Our CPU net; the defaults build the 661 k-parameter conv5 variant. Input 105×140 (H×W)."""
     return CompactNet(
         num_outputs=num_outputs,
         widths=tuple(widths),
