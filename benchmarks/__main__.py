@@ -61,26 +61,39 @@ def bench_render(quick: bool) -> dict:
 
 
 def bench_collect(quick: bool) -> dict:
+    """Host frames only (the shipped scenarios) and with two Agents' views added per frame
+    time (agent_views=2: three renders per SUMO step), repeats alternating between the two.
+    Episodes of 120 s, as collect_train.yaml's, so SUMO's start-up weighs as it does there."""
     from cosim.collect import collect, load_collect_config
 
-    cfg = load_collect_config(
-        None,
-        [
-            "tracks=[test]",
-            "frame_every=1",
-            f"scenarios={{traffic: {{duration_s: {10 if quick else 30}, agents: 20}}}}",
-        ],
-    )
-    rates = []
+    def config(views: int):
+        return load_collect_config(
+            None,
+            [
+                "tracks=[test]",
+                "frame_every=1",
+                f"scenarios={{traffic: {{duration_s: {10 if quick else 120}, agents: 20,"
+                f" agent_views: {views}}}}}",
+            ],
+        )
+
+    configs = {views: config(views) for views in (0, 2)}
+    rates: dict[int, list[float]] = {views: [] for views in configs}
     for _ in range(1 if quick else 3):
-        with tempfile.TemporaryDirectory() as tmp:
-            t0 = time.perf_counter()
-            out = collect(cfg, Path(tmp) / "data", progress=False)
-            wall = time.perf_counter() - t0
-            count = json.loads((out / "manifest.json").read_text())["count"]
-            rates.append(count / wall)
-    fps = statistics.median(rates)
-    return {"frames_per_s": fps, "paper_500k_min_on_2_cores": 500_000 / fps / 2 / 60}
+        for views, cfg in configs.items():
+            with tempfile.TemporaryDirectory() as tmp:
+                t0 = time.perf_counter()
+                out = collect(cfg, Path(tmp) / "data", progress=False)
+                wall = time.perf_counter() - t0
+                count = json.loads((out / "manifest.json").read_text())["count"]
+                rates[views].append(count / wall)
+    fps, fps2 = statistics.median(rates[0]), statistics.median(rates[2])
+    return {
+        "frames_per_s": fps,
+        "paper_500k_min_on_2_cores": 500_000 / fps / 2 / 60,
+        "frames_per_s_agent_views2": fps2,
+        "paper_500k_min_on_2_cores_agent_views2": 500_000 / fps2 / 2 / 60,
+    }
 
 
 def bench_train(quick: bool) -> dict:

@@ -7,6 +7,11 @@ paper's Section IV):
   zigzag   the Host weaves across every lane of an empty track (Angle, toMiddle);
   follow   it follows closely a very slow, zigzagging car (short D);
   traffic  it drives normally among up to 20 Agents of varied behaviours.
+A scenario's `agent_views` (default 0) adds that many more frames per frame time, seen from
+the cameras of the Agents nearest to the Host along the road (see `viewpoints`): the same
+scene, camera and appearance, with the Host drawn and labelled as traffic. They cost a render
+but no SUMO step, and are stored with the scenario "<name>@agent" (AGENT_VIEW_SUFFIX), right
+after the Host's frame of the same instant.
 Episodes are flushed as whole shards and listed in `episodes.json`, so a killed collection
 resumes at the first unfinished episode; the manifest is written last.
 """
@@ -15,6 +20,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,9 +37,12 @@ from cosim.configio import build, load_yaml, param, to_dict
 from cosim.experiment import prepare, simulate
 from cosim.perception.dataset import DatasetWriter, shard_name
 from cosim.render import CameraConfig, render
+from cosim.road import Road
+from cosim.state import Snapshot, VehicleState
 
 TRAINING_TRACKS = ("chicanes", "esses", "hairpins", "kidney", "oval", "right_angles", "sweepers")
 PROGRESS = "episodes.json"
+AGENT_VIEW_SUFFIX = "@agent"  # scenario tag of frames seen from an Agent's camera
 
 
 @dataclass(frozen=True)
@@ -55,6 +64,12 @@ class ScenarioConfig:
     )
     start_lanes: tuple[int, ...] = param(
         (-1,), "host.start_lane of run k: entry k mod len (-1 = the middle lane, -2 = the leftmost)"
+    )
+    agent_views: int = param(
+        0,
+        "extra frames per frame time from Agents' cameras (the ones nearest the Host along the "
+        "road), tagged scenario NAME@agent",
+        min=0,
     )
 
 
@@ -150,6 +165,31 @@ def episodes(cfg: CollectConfig) -> list[Episode]:
     return out
 
 
+def viewpoints(snap: Snapshot, road: Road, count: int) -> list[VehicleState]:
+    """Up to `count` Agents placed on the Road (finite s_m, d_m), nearest to the Host by arc
+    length (the shortest way round on a loop), ties by id.
+
+    The nearest ones look at the Host's stretch of road and traffic, and the nearest one behind
+    it has the Host ahead, drawn and counted in its D1-D3 (within 75 m) - the more likely the
+    denser the traffic; choosing by distance, not by label, keeps the label mix unbiased.
+    """
+    host = snap.host
+    if host is None or count <= 0:
+        return []
+    placed = [a for a in snap.agents if math.isfinite(a.s_m) and math.isfinite(a.d_m)]
+    placed.sort(key=lambda a: (abs(road.ds_between(host.s_m, a.s_m)), a.id))
+    return placed[:count]
+
+
+def agent_view(snap: Snapshot, viewer: VehicleState) -> Snapshot:
+    """The scene as Agent `viewer` sees it: it is the host, and every other car, the real Host
+    included, is traffic. Same instant; no contacts (labels and images do not use them)."""
+    others = tuple(a for a in snap.agents if a.id != viewer.id)
+    if snap.host is not None:
+        others = (snap.host, *others)
+    return Snapshot(snap.t_s, snap.step, viewer, others, ())
+
+
 class FrameRecorder:
     """The run loop's recorder for collection: renders and labels every `every`-th step."""
 
@@ -160,6 +200,7 @@ class FrameRecorder:
         self.rng = np.random.default_rng(episode.run.seed)
         self.appearance = random_appearance(self.rng) if cfg.randomise else None
         self.next_look_s = cfg.appearance_period_s
+        self.views = cfg.scenarios[episode.scenario].agent_views
         self.steps = 0
         self.frames = 0
 
@@ -173,13 +214,18 @@ class FrameRecorder:
         if self.cfg.randomise and snap.t_s >= self.next_look_s:
             self.appearance = random_appearance(self.rng)
             self.next_look_s += self.cfg.appearance_period_s
+        self._frame(snap, self.episode.scenario)
+        for viewer in viewpoints(snap, self.road, self.views):
+            self._frame(agent_view(snap, viewer), self.episode.scenario + AGENT_VIEW_SUFFIX)
+
+    def _frame(self, snap: Snapshot, scenario: str) -> None:
         image = render(snap, self.road, self.cfg.camera, self.appearance)
         five, fourteen = affordance.ground_truth(snap, self.road)
         self.writer.append(
             image,
             affordance.labels(five, fourteen),
             track=Path(self.episode.track).stem,
-            scenario=self.episode.scenario,
+            scenario=scenario,
             t_s=snap.t_s,
         )
         self.frames += 1
@@ -241,4 +287,13 @@ def collect(cfg: CollectConfig, out: str | Path, *, progress: bool = True) -> Pa
     return out
 
 
-__all__ = ["CollectConfig", "ScenarioConfig", "collect", "episodes", "dataclasses"]
+__all__ = [
+    "AGENT_VIEW_SUFFIX",
+    "CollectConfig",
+    "ScenarioConfig",
+    "agent_view",
+    "collect",
+    "dataclasses",
+    "episodes",
+    "viewpoints",
+]

@@ -3,11 +3,23 @@
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pytest
 
-from cosim.collect import collect, episodes, load_collect_config
+from cosim import affordance
+from cosim.collect import (
+    AGENT_VIEW_SUFFIX,
+    FrameRecorder,
+    agent_view,
+    collect,
+    episodes,
+    load_collect_config,
+    viewpoints,
+)
+from cosim.perception.targets import LABEL_NAMES
+from cosim.state import Snapshot, VehicleState
 
 TINY = [
     "tracks=[oval]",
@@ -76,3 +88,97 @@ def test_start_lanes_cycle_over_a_scenarios_runs() -> None:
     assert episodes(cfg)[0].run.controller.autopilot.zigzag_period_s == 4.0
     default = load_collect_config(None, ["tracks=[oval]", "scenarios={z: {}}"])
     assert episodes(default)[0].run.host.start_lane == -1  # the middle lane
+
+
+def _traffic(views: int, runs: int = 1) -> list[str]:
+    return [
+        "tracks=[oval]",
+        "frame_every=6",
+        "shard_size=8",
+        "camera={width_px: 64, height_px: 48}",
+        f"scenarios={{traffic: {{runs_per_track: {runs}, duration_s: 3, agents: 6,"
+        f" behaviours: {{normal: 1}}, agent_views: {views}}}}}",
+    ]
+
+
+def _car(vid: str, s_m: float, d_m: float = 0.0) -> VehicleState:
+    return VehicleState(vid, s_m, d_m, 0.0, 10.0, 4.5, 1.8, "e0", 1, s_m, d_m)
+
+
+def test_agent_view_makes_the_agent_the_host_and_the_host_traffic(ellipse_road) -> None:
+    host = _car("host", 10.0)
+    behind, ahead, off = _car("a0", 4.0, 4.0), _car("a1", 30.0), _car("a2", math.nan, math.nan)
+    wrapped = _car("a3", ellipse_road.length_m - 3.0)  # 13 m behind the Host, round the loop
+    snap = Snapshot(5.0, 150, host, (ahead, behind, off, wrapped), ())
+    view = agent_view(snap, behind)
+    assert view.host is behind and (view.t_s, view.step, view.collisions) == (5.0, 150, ())
+    assert [a.id for a in view.agents] == ["host", "a1", "a2", "a3"]  # no second a0
+    # Nearest by arc length, off-Road cars (NaN s, d) never: a0 6 m, a3 13 m, a1 20 m.
+    assert [a.id for a in viewpoints(snap, ellipse_road, 5)] == ["a0", "a3", "a1"]
+    assert [a.id for a in viewpoints(snap, ellipse_road, 1)] == ["a0"]
+    assert viewpoints(snap, ellipse_road, 0) == []
+    five, _ = affordance.ground_truth(view, ellipse_road)
+    # a0 drives in the left lane: the Host, 6 m ahead in the middle lane, is its D3.
+    assert (five.to_middle_m, five.d1_m, five.d2_m) == (4.0, 0.0, 75.0)
+    assert five.d3_m == pytest.approx(6.0)
+
+
+@pytest.mark.slow
+def test_agent_views_add_labelled_frames_and_leave_the_hosts_alone(tmp_path, monkeypatch) -> None:
+    from cosim.perception.dataset import read_labels, read_manifest
+
+    host_only = read_labels(collect(load_collect_config(None, _traffic(0)), tmp_path / "a",
+                                    progress=False))  # fmt: skip
+    seen: list[tuple[Snapshot, object]] = []  # every recorded step's Snapshot and Road
+    record = FrameRecorder.record
+
+    def spy(self, snap, car, command) -> None:
+        if snap.host is not None and (self.steps + 1) % self.cfg.frame_every == 0:
+            seen.append((snap, self.road))
+        record(self, snap, car, command)
+
+    monkeypatch.setattr(FrameRecorder, "record", spy)
+    out = collect(load_collect_config(None, _traffic(1)), tmp_path / "b", progress=False)
+    labels = read_labels(out)
+    n = len(host_only["angle"])
+    assert n == len(seen) == 15 and read_manifest(out)["count"] == 2 * n
+    assert read_manifest(out)["scenarios"] == ["traffic", "traffic" + AGENT_VIEW_SUFFIX]
+    scenario = np.asarray(labels["scenario"])
+    assert (scenario[0::2] == "traffic").all() and (scenario[1::2] == "traffic@agent").all()
+    for name in LABEL_NAMES:  # the Host's frames are those of a collection without views
+        assert np.array_equal(labels[name][0::2], host_only[name], equal_nan=True)
+    assert np.array_equal(labels["t_s"][1::2], host_only["t_s"])
+    for k, (snap, road) in enumerate(seen):
+        # The nearest Agent on the Road, with every other car and the Host as traffic.
+        on_road = [a for a in snap.agents if math.isfinite(a.s_m)]
+        viewer = min(on_road, key=lambda a: abs(road.ds_between(snap.host.s_m, a.s_m)))
+        others = (snap.host, *(a for a in snap.agents if a is not viewer))
+        truth = affordance.labels(*affordance.ground_truth(
+            Snapshot(snap.t_s, snap.step, viewer, others, ()), road))  # fmt: skip
+        assert truth["to_middle"] == viewer.d_m
+        assert {m: labels[m][2 * k + 1] for m in LABEL_NAMES} == truth
+
+
+@pytest.mark.slow
+def test_a_collection_with_agent_views_resumes_and_loads(tmp_path) -> None:
+    from cosim.perception.dataset import FrameDataset, read_manifest
+
+    cfg = load_collect_config(None, _traffic(2, runs=2))
+    whole = collect(cfg, tmp_path / "whole", progress=False)
+    part = tmp_path / "part"
+    collect(cfg, part, progress=False)
+    progress = json.loads((part / "episodes.json").read_text())
+    # As if it had died in the second episode: the first one's 45 frames filled 6 shards.
+    progress["episodes"] = progress["episodes"][:1]
+    progress["shards"] = 6
+    (part / "episodes.json").write_text(json.dumps(progress))
+    (part / "manifest.json").unlink()
+    collect(cfg, part, progress=False)
+    assert (whole / "labels.csv").read_text() == (part / "labels.csv").read_text()
+    manifest = read_manifest(part)
+    assert manifest["count"] == 2 * 15 * 3
+    assert manifest["scenarios"] == ["traffic", "traffic@agent"]
+    data = FrameDataset(part, indicator_set="paper5")
+    assert len(data) == manifest["count"]
+    shards = [np.load(part / s["file"]) for s in manifest["shards"]]
+    assert np.array_equal(data.frame(31), np.concatenate(shards)[31])
