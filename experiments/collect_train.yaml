@@ -4,8 +4,8 @@
 # Host also hops to another free lane every ~12 s, so the CNN sees traffic from every lane
 # (A1-A8 keeps right; a CNN that only saw the middle lane mislabels lanes there).
 #   cosim collect experiments/collect_train.yaml --out data/train_v2
-# That is the shipped models' second-stage data; their first stage (data/train) was this file
-# without follow_side (models/README.md).
+# models/compact.pt is trained on it in one run (train_compact_p4.yaml); it is compact14.pt's
+# second-stage data, whose first stage (data/train) was this file without follow_side.
 # The tracks default to the seven 3-lane training tracks. Adding oval_2lane, oval_4lane,
 # esses_2lane and esses_4lane (models/README.md, "tried") took a CNN further on 2- and 4-lane
 # roads but cost A1-A8 contacts on the 3-lane test track.

@@ -1,4 +1,5 @@
-# The shipped models/compact.pt, stage 2 of 2: runs/train_compact (stage 1:
+# Superseded (kept to reproduce models/README.md's history): the first shipped compact.pt,
+# stage 2 of 2 (conv5 stem; today's is train_compact_p4.yaml): runs/train_compact (stage 1:
 # train_compact.yaml) trained on for 5k + 1.5k iterations on data/train_v2 = data/train plus
 # the follow_side scenario of experiments/collect_train.yaml (close following in the outer
 # lanes), collected by resuming a hard-linked copy of data/train:
