@@ -104,8 +104,13 @@ def bench_train(quick: bool) -> dict:
 
     torch.set_num_threads(1)
     out = {}
-    for name in ("compact", "alexnet_plus", "googlenet", "googlenet_plus"):
-        model = build_model(name)
+    # The shipped compact's architecture (experiments/train_compact_p4.yaml) beside the
+    # builder's default one and the paper's three networks.
+    shipped = {"stem": "patch4", "widths": (16, 32, 48, 64, 64)}
+    variants = {"compact_shipped": ("compact", shipped), "compact": ("compact", {})}
+    variants |= {name: (name, {}) for name in ("alexnet_plus", "googlenet", "googlenet_plus")}
+    for label, (name, kwargs) in variants.items():
+        model = build_model(name, **kwargs)
         model.train()
         opt = torch.optim.SGD(model.parameters(), lr=1e-3, momentum=0.9)
         h, w = INPUT_SIZES[name]
@@ -121,7 +126,7 @@ def bench_train(quick: bool) -> dict:
             opt.step()
             if k:  # the first step warms up
                 times.append(time.perf_counter() - t0)
-        out[name] = {"input": [h, w], "batch": 32, "iters_per_s": 1 / statistics.median(times)}
+        out[label] = {"input": [h, w], "batch": 32, "iters_per_s": 1 / statistics.median(times)}
     return out
 
 

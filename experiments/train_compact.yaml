@@ -1,6 +1,7 @@
 # Superseded (kept to reproduce models/README.md's history): stage 1 of the first shipped
-# compact.pt, the conv5-stem network (train_compact_v2.yaml is its stage 2), on data/train (experiments/collect_train.yaml without its "follow_side" scenario), the
-# paper's five indicators on 14 outputs, two-step training (scratch, then the last FC layers).
+# compact.pt, the conv5-stem network (train_compact_v2.yaml is its stage 2), on data/train
+# (experiments/collect_train.yaml without its "follow_side" scenario): the paper's five
+# indicators on 14 outputs, two-step training (scratch, then the last FC layers).
 #   cosim train experiments/train_compact.yaml --out runs/train_compact
 data: data/train
 model: compact
