@@ -1,5 +1,7 @@
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from cosim.config import RunConfig, config_from_dict, load_run_config, reference
@@ -54,3 +56,10 @@ def test_reference_documents_every_key() -> None:
         assert key in text
     rows = [r for r in text.splitlines() if r.startswith("| `")]
     assert all(not r.rstrip().endswith("|  |") for r in rows), "a key without documentation"
+
+
+def test_docs_config_md_is_the_current_reference() -> None:
+    docs = Path(__file__).resolve().parent.parent / "docs" / "config.md"
+    assert docs.read_text() == reference(), (
+        "docs/config.md is stale: cosim config reference --out docs/config.md"
+    )
