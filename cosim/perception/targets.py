@@ -73,9 +73,6 @@ class Slot:
     def encode(self, x: np.ndarray) -> np.ndarray:
         return np.clip(x, self.lo, self.hi) * self.scale + self.offset
 
-    def decode(self, y: np.ndarray) -> np.ndarray:
-        return np.clip((y - self.offset) / self.scale, self.lo, self.hi)
-
 
 def _slot(index: int, name: str, scale: float, offset: float, weight: float = 1.0) -> Slot:
     # The physical interval whose image under the affine map is [0, 1].
@@ -165,8 +162,8 @@ def decode(outputs: np.ndarray | torch.Tensor, set_name: str) -> dict[str, np.nd
     if y.shape[-1] != NUM_OUTPUTS:
         raise ValueError(f"expected outputs with last dimension {NUM_OUTPUTS}, got {y.shape}")
     names, index, offset, scale, lo, hi = _decode_table(set_name)
-    # Slot.decode for every slot at once: one clip over (..., k) instead of k (the closed loop
-    # decodes one frame per perception step; per-slot numpy calls cost ~13 µs each).
+    # Every slot's inverse affine map at once: one clip over (..., k) instead of k (the closed
+    # loop decodes one frame per perception step; per-slot numpy calls cost ~13 µs each).
     x = np.clip((y[..., index] - offset) / scale, lo, hi)
     return {name: x[..., k] for k, name in enumerate(names)}
 

@@ -16,27 +16,15 @@ from typing import Any
 from cosim.perception.models import INPUT_SIZES
 from cosim.perception.targets import slots
 
+# The columns of MODEL_DEFAULTS's table, in order.
+RECIPE_FIELDS = (
+    "optimizer", "lr", "momentum", "lr_gamma", "lr_step_iters", "weight_decay",
+    "iters_scratch", "iters_finetune",
+)  # fmt: skip
 
-def _recipe(
-    optimizer: str,
-    lr: float,
-    momentum: float,
-    lr_gamma: float,
-    lr_step_iters: int,
-    weight_decay: float,
-    iters_scratch: int,
-    iters_finetune: int,
-) -> dict[str, Any]:
-    return dict(
-        optimizer=optimizer,
-        lr=lr,
-        momentum=momentum,
-        lr_gamma=lr_gamma,
-        lr_step_iters=lr_step_iters,
-        weight_decay=weight_decay,
-        iters_scratch=iters_scratch,
-        iters_finetune=iters_finetune,
-    )
+
+def _recipe(*values: Any) -> dict[str, Any]:
+    return dict(zip(RECIPE_FIELDS, values, strict=True))
 
 
 # Per-model recipe defaults. The paper (V): GoogLeNets SGD bs 32, m 0.9, lr 0.01 ×0.96 every
