@@ -104,10 +104,14 @@ def bench_train(quick: bool) -> dict:
 
     torch.set_num_threads(1)
     out = {}
-    # The shipped compact's architecture (experiments/train_compact_p4.yaml) beside the
-    # builder's default one and the paper's three networks.
-    shipped = {"stem": "patch4", "widths": (16, 32, 48, 64, 64)}
-    variants = {"compact_shipped": ("compact", shipped), "compact": ("compact", {})}
+    from cosim.perception.checkpoint import read_checkpoint
+
+    # The shipped compact's architecture, as its checkpoint records it, beside the builder's
+    # default one and the paper's three networks.
+    variants = {"compact": ("compact", {})}
+    if SHIPPED.is_file():
+        meta = read_checkpoint(SHIPPED)["meta"]
+        variants = {"compact_shipped": (meta["model"], meta["model_kwargs"]), **variants}
     variants |= {name: (name, {}) for name in ("alexnet_plus", "googlenet", "googlenet_plus")}
     for label, (name, kwargs) in variants.items():
         model = build_model(name, **kwargs)
