@@ -52,19 +52,26 @@ def test_collected_frames_load_back_identically(tmp_path) -> None:
     assert np.array_equal(data.frame(7), frames[7])
 
 
-@pytest.mark.slow
-def test_a_killed_collection_resumes_without_losing_finished_episodes(tmp_path) -> None:
-    cfg = load_collect_config(None, TINY)
+def _whole_and_resumed(cfg, tmp_path, first_episode_shards: int):
+    """A collection run straight through, and one that died in its second episode (the first
+    episode filled `first_episode_shards` shards; later ones stay behind as strays) and was
+    started again in the same folder."""
     whole = collect(cfg, tmp_path / "whole", progress=False)
     part = tmp_path / "part"
     collect(cfg, part, progress=False)
-    # Forget the second episode as if the process had died in it, leaving a stray shard.
     progress = json.loads((part / "episodes.json").read_text())
     progress["episodes"] = progress["episodes"][:1]
-    progress["shards"] = 2
+    progress["shards"] = first_episode_shards
     (part / "episodes.json").write_text(json.dumps(progress))
     (part / "manifest.json").unlink()
     collect(cfg, part, progress=False)
+    return whole, part
+
+
+@pytest.mark.slow
+def test_a_killed_collection_resumes_without_losing_finished_episodes(tmp_path) -> None:
+    cfg = load_collect_config(None, TINY)
+    whole, part = _whole_and_resumed(cfg, tmp_path, first_episode_shards=2)
     a = (whole / "labels.csv").read_text()
     b = (part / "labels.csv").read_text()
     assert a == b
@@ -164,16 +171,8 @@ def test_a_collection_with_agent_views_resumes_and_loads(tmp_path) -> None:
     from cosim.perception.dataset import FrameDataset, read_manifest
 
     cfg = load_collect_config(None, _traffic(2, runs=2))
-    whole = collect(cfg, tmp_path / "whole", progress=False)
-    part = tmp_path / "part"
-    collect(cfg, part, progress=False)
-    progress = json.loads((part / "episodes.json").read_text())
-    # As if it had died in the second episode: the first one's 45 frames filled 6 shards.
-    progress["episodes"] = progress["episodes"][:1]
-    progress["shards"] = 6
-    (part / "episodes.json").write_text(json.dumps(progress))
-    (part / "manifest.json").unlink()
-    collect(cfg, part, progress=False)
+    # The first episode's 45 frames filled 6 shards.
+    whole, part = _whole_and_resumed(cfg, tmp_path, first_episode_shards=6)
     assert (whole / "labels.csv").read_text() == (part / "labels.csv").read_text()
     manifest = read_manifest(part)
     assert manifest["count"] == 2 * 15 * 3
