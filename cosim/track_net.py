@@ -1,7 +1,8 @@
 """Track specs -> SUMO networks: plain XML, netconvert, and the checks on its output.
 
 Edges e0, e1, ... follow each other in driving order from s = 0 (cosim.track_geometry), e_i from
-node n_i to n_{i+1}; every edge carries a param cosim.s0_m (the loop arc length at its start) and
+node n_i to n_{i+1}; every edge carries a param cosim.s0_m (the
+length of the net's centreline up to its start: SUMO's lane positions count on from it) and
 e0 carries the ordered edge list (cosim.edges) and the spec hash (cosim.spec_hash). SUMO gives all
 lanes of an edge the centreline length, so s = cosim.s0_m + lane position on every lane.
 """
@@ -31,7 +32,7 @@ from cosim.track_geometry import (
 
 NETS_DIR = Path(__file__).resolve().parent.parent / "sumo_nets"
 # Part of every net's hash: bump when the geometry code or the netconvert call changes.
-BUILDER_VERSION = "1"
+BUILDER_VERSION = "2"
 # Why each option: sumo_nets/README.md, "netconvert options".
 # fmt: off
 NETCONVERT_OPTIONS = (
@@ -41,7 +42,11 @@ NETCONVERT_OPTIONS = (
     "--precision", "3",
 )
 # fmt: on
-ARC_SPACING_M = 1.0  # chord error on a 75 m arc: 1.7 mm
+# m, the most an arc's chords stray from it (the sagitta L^2 / 8R of a chord L on radius R):
+# 2.6 m chords on an 85 m arc, 4.9 m on a 300 m one. Finer is no better to see (a 0.15 m marking
+# is 1 px wide at 20 m) and costs time: moveToXY walks every lane shape near the Host in full,
+# and with 1 m chords it took 100 us of a 300 us bridge step (35 us with these; measured).
+ARC_CHORD_ERROR_M = 0.01
 # Nodes sit this far inside a straight at least: netconvert leaves a ~0.3 m gap between the
 # lanes meeting at a node when a curve starts within ~5 m of it (measured; 8 m was clean).
 _NODE_MARGIN_M = 15.0
@@ -49,11 +54,16 @@ _JOIN_TOL_M = 0.01
 _MIN_EDGE_M = 100.0
 
 
+def arc_chord_m(curvature_1pm: float) -> float:
+    """The longest chord of an arc of this curvature (1/m) within ARC_CHORD_ERROR_M of it."""
+    return math.sqrt(8.0 * ARC_CHORD_ERROR_M / abs(curvature_1pm))
+
+
 def spec_hash(spec: TrackSpec) -> str:
     """Hash of everything that shapes the net (not the description), builder included."""
     d = asdict(spec)
     del d["description"], d["variants"]
-    d |= {"builder": BUILDER_VERSION, "netconvert": NETCONVERT_OPTIONS}
+    d |= {"builder": BUILDER_VERSION, "chord_error_m": ARC_CHORD_ERROR_M, "netconvert": NETCONVERT_OPTIONS}
     return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
 
@@ -85,11 +95,12 @@ def _edge_splits(spec: TrackSpec) -> np.ndarray:
 
 
 def _edge_shapes(spec: TrackSpec) -> list[np.ndarray]:
-    """Centreline polyline of each edge: straights by their end points, arcs every ARC_SPACING_M."""
+    """Centreline polyline of each edge: straights by their end points, arcs by chords that
+    stray at most ARC_CHORD_ERROR_M from them."""
     knots: list[np.ndarray] = []
     s0 = 0.0
     for g in geometry(spec):
-        n = 1 if g.curvature_1pm == 0.0 else math.ceil(g.length_m / ARC_SPACING_M)
+        n = 1 if g.curvature_1pm == 0.0 else math.ceil(g.length_m / arc_chord_m(g.curvature_1pm))
         knots.append(s0 + np.arange(n) * (g.length_m / n))
         s0 += g.length_m
     knot_s = np.concatenate(knots)
@@ -103,7 +114,10 @@ def _edge_shapes(spec: TrackSpec) -> list[np.ndarray]:
 
 def write_plain_xml(spec: TrackSpec, prefix: Path) -> tuple[Path, Path, Path]:
     """SUMO plain XML (PREFIX.nod.xml, .edg.xml, .con.xml) for the loop."""
-    shapes, starts = _edge_shapes(spec), _edge_splits(spec)
+    shapes = _edge_shapes(spec)
+    # Each edge's start along the chords (what SUMO's lane positions count), not along the arcs.
+    lengths = [float(np.hypot(*np.diff(sh, axis=0).T).sum()) for sh in shapes]
+    starts = np.concatenate([[0.0], np.cumsum(lengths[:-1])])
     k = len(shapes)
     nodes, edges, cons = ET.Element("nodes"), ET.Element("edges"), ET.Element("connections")
     for i, sh in enumerate(shapes):

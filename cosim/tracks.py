@@ -27,7 +27,7 @@ from cosim.track_geometry import (
     project,
 )
 from cosim.track_net import (
-    ARC_SPACING_M,
+    ARC_CHORD_ERROR_M,
     BUILDER_VERSION,
     NETCONVERT_OPTIONS,
     NETS_DIR,
@@ -165,7 +165,7 @@ def main() -> None:
 
 
 __all__ = [
-    "ARC_SPACING_M",
+    "ARC_CHORD_ERROR_M",
     "BUILDER_VERSION",
     "NETCONVERT_OPTIONS",
     "NETS_DIR",

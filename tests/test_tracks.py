@@ -101,7 +101,9 @@ def test_net_matches_spec(spec: tracks.TrackSpec) -> None:
                 (nxt.getID(), lane.getIndex())], f"{lane.getID()}: not lane i -> lane i"
             assert np.hypot(*np.subtract(lane.getShape()[-1],
                                          nxt.getLane(lane.getIndex()).getShape()[0])) < 0.01
-    assert abs(s0 - tracks.length_m(spec)) < 0.05
+    # The chords of the arcs are shorter than the arcs: by at most e / 3R of their length.
+    shortfall = tracks.length_m(spec) * tracks.ARC_CHORD_ERROR_M / (3 * tracks.min_radius_m(spec))
+    assert 0.0 <= tracks.length_m(spec) - s0 < shortfall + 0.01
 
 
 @pytest.mark.parametrize("spec", SPECS, ids=IDS)
