@@ -276,20 +276,27 @@ _LIGHT_BGR = (30.0, 30.0, 170.0)  # unlit rear lights
 
 
 @functools.lru_cache(maxsize=16)
-def _face_colours(app: Appearance) -> tuple[np.ndarray, np.ndarray]:
-    """(K0, K1): a polygon's colour is K0[face] + K1[face] * the car's body colour."""
+def _face_colours(app: Appearance) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(K0, K1, horizon): a polygon's colour is K0[face] + K1[face] * the car's body colour,
+    hazed towards the horizon colour."""
     shade = np.array(app.vehicle_shading)[_SHADE][:, None]
     k1 = np.where(np.arange(len(_FACES)) < 5, 1.0, 0.0)[:, None] * shade
     k0 = np.zeros((len(_FACES), 3))
     k0[5:9], k0[9:] = _GLASS_BGR, _LIGHT_BGR
-    return k0 * shade, k1
+    return k0 * shade, k1, np.array(app.sky_horizon_bgr, float)
+
+
+_DETAIL_PX = np.array([6.0] * 4 + [12.0] * 2)  # car width (px) from which a detail is drawn
 
 
 def _draw_vehicles(
     img: np.ndarray, snapshot: Snapshot, model: CameraModel, camera: CameraConfig,
     app: Appearance,
 ) -> None:
-    """Agents as shaded boxes (rear/front, side and roof faces), painted far to near."""
+    """Agents as shaded boxes (rear/front, side and roof faces), painted far to near.
+
+    Every step here is one numpy call over all cars: with one or two cars in view (the usual
+    frame) the cost is the number of calls, not their size, so there are as few as we can."""
     host = snapshot.host
     table = _colour_table(app)
     a = np.array([(v.x_m, v.y_m, v.yaw_rad, v.length_m, v.width_m, *table[v.id])
@@ -300,14 +307,10 @@ def _draw_vehicles(
     M = model.R @ np.array([[c, s, 0, -(c * host.x_m + s * host.y_m)],
                             [-s, c, 0, s * host.x_m - c * host.y_m], [0, 0, 1, 0]])
     M[:, 3] -= model.R @ model.t
-    # Each car's ground centre and length / width axes (rows of `axes`) in the camera frame.
-    cy, sy = np.cos(a[:, 2]), np.sin(a[:, 2])
-    rot = np.empty((len(a), 2, 2))  # world -> car frame rotation
-    rot[:, 0, 0], rot[:, 0, 1], rot[:, 1, 0], rot[:, 1, 1] = cy, sy, -sy, cy
-    base = a[:, :2] @ M[:, :2].T + M[:, 3]
-    axes = rot @ M[:, :2].T  # (n, 2, 3)
-    up = M[:, 2]
-    # Cull on the bounding sphere: behind the near plane, beyond range, or outside the frustum.
+    Mxy, up = M[:, :2].T, M[:, 2]
+    # Cull on the bounding sphere first (behind the near plane, beyond range, outside the
+    # frustum): the rest is done for the cars in view only.
+    base = a[:, :2] @ Mxy + M[:, 3]  # ground centre, camera frame
     centre = base + up * (height / 2)
     radius = 0.5 * np.sqrt((a[:, 3:5] ** 2).sum(axis=1) + height**2)
     cos_h, sin_h = _half_fov(camera)
@@ -317,44 +320,51 @@ def _draw_vehicles(
     if not keep.all():
         if not keep.any():
             return
-        a, rot, base, axes, centre = a[keep], rot[keep], base[keep], axes[keep], centre[keep]
+        a, base, centre = a[keep], base[keep], centre[keep]
+    n = len(a)
+    cy, sy = np.cos(a[:, 2]), np.sin(a[:, 2])
+    rot = np.stack([cy, sy, -sy, cy], axis=1).reshape(n, 2, 2)  # world -> car frame rotation
     # Corner = fractions (fx, fy, fz, 1) @ [length * x axis; width * y axis; height * up; base].
-    frame = np.empty((len(a), 4, 3))
-    frame[:, :2] = axes * a[:, 3:5, None]
+    frame = np.empty((n, 4, 3))
+    frame[:, :2] = (rot @ Mxy) * a[:, 3:5, None]
     frame[:, 2], frame[:, 3] = height * up, base
     # Visible faces: the camera's position in each car's frame (world xy, rotated by -yaw).
     eye_w = np.array([host.x_m + c * model.t[0] - s * model.t[1],
                       host.y_m + s * model.t[0] + c * model.t[1]])
     eye = (rot @ (eye_w - a[:, :2])[:, :, None])[..., 0]
     half = a[:, 3:5] / 2
-    roof = np.full((len(a), 1), model.t[2] > height)
-    vis = np.concatenate([eye < -half, eye > half, roof], axis=1)[:, _PARENT]
+    faces = np.empty((n, 5), bool)  # rear, right, front, left, roof
+    faces[:, :2], faces[:, 2:4], faces[:, 4] = eye < -half, eye > half, model.t[2] > height
+    vis = faces[:, _PARENT]
     dist = np.sqrt((centre * centre).sum(axis=1))
     # Details only where they span a few pixels: windows from 6 px of car width, lights 12 px.
-    width_px = model.K[0, 0] * a[:, 4] / np.maximum(dist, 1e-3)
-    vis[:, 5:9] &= (width_px > 6.0)[:, None]
-    vis[:, 9:] &= (width_px > 12.0)[:, None]
+    vis[:, 5:] &= (model.K[0, 0] * a[:, 4] / np.maximum(dist, 1e-3))[:, None] > _DETAIL_PX
     order = np.argsort(-dist)  # painter's algorithm: far cars first
     car, face = np.nonzero(vis[order])
     car = order[car]
-    k0, k1 = _face_colours(app)
+    k0, k1, horizon = _face_colours(app)
     colour = k0[face] + k1[face] * a[car, 5:8]
     if app.haze > 0:  # fade towards the horizon colour with distance
         alpha = app.haze * -np.expm1(-np.maximum(dist - _HAZE_START_M, 0) / app.haze_distance_m)
-        colour += alpha[car, None] * (np.array(app.sky_horizon_bgr) - colour)
+        colour += alpha[car, None] * (horizon - colour)
     fill = np.rint(colour).astype(np.int32).tolist()
-    K = model.K
-    uvw = _CORNERS4 @ (frame @ (K.T * [1 << SHIFT, 1 << SHIFT, 1]))  # (m, corners, 3)
+    uvw = _CORNERS4 @ (frame @ _fixed_point_K(model))  # (m, corners, 3)
     if uvw[..., 2].min() >= camera.near_m:  # (the third row of K is 0 0 1: w is depth)
         uv = cv2.convertPointsFromHomogeneous(uvw.reshape(-1, 1, 3).astype(np.float32))
         fixed = np.rint(uv[:, 0]).astype(np.int32)
         polys = fixed[car[:, None] * len(_CORNERS) + _FACES[face]]
     else:  # some car reaches behind the near plane: clip its faces there
         pc = _CORNERS4 @ frame  # camera frame
-        polys = [_clip_near(pc[k, _FACES[f]], K, camera.near_m) for k, f in zip(car, face)]
+        polys = [_clip_near(pc[k, _FACES[f]], model.K, camera.near_m) for k, f in zip(car, face)]
     for poly, rgb, line in zip(polys, fill, _LINE[face].tolist()):
         if poly is not None:
             cv2.fillConvexPoly(img, poly, rgb, line, SHIFT)
+
+
+@functools.lru_cache(maxsize=16)
+def _fixed_point_K(model: CameraModel) -> np.ndarray:
+    """K's transpose with the pixel rows scaled to SHIFT fractional bits (cv2's fixed point)."""
+    return model.K.T * [1 << SHIFT, 1 << SHIFT, 1]
 
 
 @functools.lru_cache(maxsize=16)

@@ -63,7 +63,11 @@ def spec_hash(spec: TrackSpec) -> str:
     """Hash of everything that shapes the net (not the description), builder included."""
     d = asdict(spec)
     del d["description"], d["variants"]
-    d |= {"builder": BUILDER_VERSION, "chord_error_m": ARC_CHORD_ERROR_M, "netconvert": NETCONVERT_OPTIONS}
+    d |= {
+        "builder": BUILDER_VERSION,
+        "chord_error_m": ARC_CHORD_ERROR_M,
+        "netconvert": NETCONVERT_OPTIONS,
+    }
     return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
 

@@ -11,7 +11,8 @@ The stem sets the cost. The shipped model (models/compact.pt) uses stem="patch4"
 stride-4 conv, with widths (16, 32, 48, 64, 64): 186 k parameters, 0.23 ms a frame. The
 first shipped model used the 5×5 stride-2 "conv5" stem with widths (24, 32, 48, 64, 64):
 419 k parameters, 0.68 ms. Both figures are batch 1 on this 2-core Xeon with
-torch.set_num_threads(1), inference_mode, BN folded and channels_last. In 4,000-iteration
+torch.set_num_threads(1), inference_mode, BN folded and channels_last; the Predictor's oneDNN
+Graph fusion (cosim.perception.evaluate) takes the patch4 model to ~0.1 ms. In 4,000-iteration
 trials on data/train, patch4 reached a validation loss of 0.0121 and conv5 0.0131. Time
 goes with the size of the first feature maps, not with the channel count: (53, 70) after
 conv5 against (26, 35) after patch4.
