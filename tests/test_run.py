@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import csv
 import json
+import os
+import subprocess
+import sys
 
 import pytest
 
@@ -70,3 +73,15 @@ def test_video_and_dmae(tmp_path) -> None:
     video = cv2.VideoCapture(str(tmp_path / "v" / "camera.mp4"))
     frames = int(video.get(cv2.CAP_PROP_FRAME_COUNT))
     assert frames == pytest.approx(metrics["sim_time_s"] * 15, abs=2)
+
+
+def test_one_blas_thread_unless_the_user_chose() -> None:
+    """`import cosim` sets OPENBLAS_NUM_THREADS=1 before NumPy loads (its spinning worker
+    slowed the loop); a value already in the environment is kept."""
+    code = "import cosim, os, numpy; print(os.environ['OPENBLAS_NUM_THREADS'])"
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert out.stdout.strip() == "1", out.stderr
+    env["OPENBLAS_NUM_THREADS"] = "2"
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert out.stdout.strip() == "2", out.stderr
