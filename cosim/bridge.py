@@ -32,8 +32,10 @@ from cosim.traffic import AgentPlacement, vehicle_size, vtypes_xml
 HOST_ID = "host"
 # m, moveToXY's search radius for the lane to map the Host onto. SUMO's default of 100 m makes
 # it look at every lane in that radius (measured: 140-165 µs a call); a Host on the road is
-# within ~2 m of a lane centreline, and 5 m costs 75-105 µs. Beyond it, keepRoute=2 places
-# the car off the network, where the run ends anyway (it left the road).
+# within ~2 m of a lane centreline, and 5 m costs 75-105 µs on nets with 1 m chords. SUMO
+# walks the whole shape of each lane in range, so the cost goes with their points: ~35 µs on
+# the shipped nets' 2.6-4.9 m chords (sumo_nets/README.md). Beyond the radius, keepRoute=2
+# places the car off the network, where the run ends anyway (it left the road).
 MOVE_MATCH_RADIUS_M = 5.0
 
 
