@@ -91,6 +91,24 @@ def test_compact_fused_inference_matches() -> None:
     assert params * 4 < 3e6  # ≤ 3 MB of float32 weights
 
 
+@pytest.mark.parametrize("name", sorted(MODELS))
+def test_the_predictors_frozen_and_fused_graph_matches_the_model(name: str) -> None:
+    """What the closed loop runs (traced, frozen, oneDNN-fused after the warm-up runs) gives the
+    eager model's outputs, for every architecture (GoogLeNet's concatenations included)."""
+    from cosim.perception.evaluate import _WARM_UP_RUNS, _frozen
+
+    torch.manual_seed(0)
+    model = build_model(name).eval()
+    size = tuple(INPUT_SIZES[name])
+    frozen = _frozen(fuse_for_inference(model).to(memory_format=torch.channels_last), size, "cpu")
+    assert isinstance(frozen, torch.jit.ScriptModule)
+    x = torch.rand(1, 3, *size).contiguous(memory_format=torch.channels_last)
+    with torch.inference_mode():
+        for _ in range(_WARM_UP_RUNS):
+            got = frozen(x)
+        torch.testing.assert_close(got, model(x), atol=1e-5, rtol=1e-4)
+
+
 def test_input_normalisation_folds_into_an_unpadded_stem_only() -> None:
     torch.manual_seed(0)
     model = build_model("compact", stem="patch4", widths=(16, 32, 48, 64, 64)).eval()
