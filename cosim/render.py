@@ -295,8 +295,9 @@ def _draw_vehicles(
 ) -> None:
     """Agents as shaded boxes (rear/front, side and roof faces), painted far to near.
 
-    Every step here is one numpy call over all cars: with one or two cars in view (the usual
-    frame) the cost is the number of calls, not their size, so there are as few as we can."""
+    Each step is one numpy call over the cars (all of them for the cull, then those in view):
+    with one or two cars in view, the usual frame, the cost is the number of calls, not their
+    size."""
     host = snapshot.host
     table = _colour_table(app)
     a = np.array([(v.x_m, v.y_m, v.yaw_rad, v.length_m, v.width_m, *table[v.id])

@@ -1,10 +1,10 @@
 """Track specs -> SUMO networks: plain XML, netconvert, and the checks on its output.
 
 Edges e0, e1, ... follow each other in driving order from s = 0 (cosim.track_geometry), e_i from
-node n_i to n_{i+1}; every edge carries a param cosim.s0_m (the
-length of the net's centreline up to its start: SUMO's lane positions count on from it) and
-e0 carries the ordered edge list (cosim.edges) and the spec hash (cosim.spec_hash). SUMO gives all
-lanes of an edge the centreline length, so s = cosim.s0_m + lane position on every lane.
+node n_i to n_{i+1}; every edge carries a param cosim.s0_m (the length of the net's centreline
+up to its start: SUMO's lane positions count on from it) and e0 carries the ordered edge list
+(cosim.edges) and the spec hash (cosim.spec_hash). SUMO gives all lanes of an edge the
+centreline length, so s = cosim.s0_m + lane position on every lane.
 """
 
 from __future__ import annotations
