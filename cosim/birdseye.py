@@ -70,14 +70,25 @@ class RasterConfig:
             raise ValueError("raster.behind_m, spacing_per_m and dash_range_m must be >= 0")
 
 
+# The 8 lines of a sample, right to left: shoulder, edge, edge line (outer, inner) | the same
+# on the left. Their offsets d from the centreline: the right or left carriageway edge plus a
+# constant, and the edge lines' inner sides move in by the (per-frame) paint width.
+_TO_RIGHT = np.array([1.0, 1, 1, 1, 0, 0, 0, 0])  # which of the 8 lines hang on the right edge
+_LINE_OFFSET_M = np.array([-SHOULDER_M, 0.0, EDGE_INSET_M, EDGE_INSET_M, -EDGE_INSET_M,
+                           -EDGE_INSET_M, 0.0, SHOULDER_M])  # fmt: skip
+_PAINT = np.array([0.0, 0, 0, 1, -1, 0, 0, 0])  # the inner sides of the two edge lines
+_DASH_END = [0, 1, 1, 0]  # a dash quad's corners: first, last, last, first end sample
+_DASH_SIDE = np.array([-0.5, -0.5, 0.5, 0.5])  # ... right, right, left, left of its centre
+
+
 @dataclass(frozen=True, eq=False)
 class RoadMarks:
     """Per-Road arrays the ground drawing needs, in the Road's sample indexing."""
 
-    samples: np.ndarray  # (N, 7): x, y, 1, left normal (nx, ny), right edge d, left edge d
-    dash_table: np.ndarray  # (B, periods) row into the dash arrays, -1 = no dash there
-    dash_ends: np.ndarray  # (D, 2, 5): x, y, 1, nx, ny at the dash's first and last sample
-    dash_centre_m: np.ndarray  # (D, 2) d of the lane boundary at both ends
+    samples: np.ndarray  # (N, 13): x, y, 1, left normal (nx, ny), the 8 lines' d before paint
+    dash_start: np.ndarray  # (periods + 1,) dashes of period k are rows dash_start[k]:[k + 1]
+    dash_corners: np.ndarray  # (D, 4, 5): x, y, 1, nx, ny of the quad's corners' end samples
+    dash_centre_m: np.ndarray  # (D, 4) d of the lane boundary at the corners' end samples
     dash_u: np.ndarray  # (D,) lottery number in [0, 1) for marking wear
 
 
@@ -102,9 +113,9 @@ def _periods(road: Road) -> int:
 def _build_marks(road: Road) -> RoadMarks:
     n = len(road.xy)
     yaw = road.yaw_rad
-    samples = np.column_stack([
-        road.xy, np.ones(n), -np.sin(yaw), np.cos(yaw), road.right_border_m, road.left_border_m,
-    ]).astype(float)
+    right, left = road.right_border_m[:, None], road.left_border_m[:, None]
+    line_d = right * _TO_RIGHT + left * (1.0 - _TO_RIGHT) + _LINE_OFFSET_M
+    samples = np.column_stack([road.xy, np.ones(n), -np.sin(yaw), np.cos(yaw), line_d])
     offsets, widths = road.lane_offsets_m, road.lane_widths_m
     boundary = offsets[:, :-1] + widths[:, :-1] / 2  # between lane j and j + 1
     boundary[np.isnan(offsets[:, 1:])] = np.nan  # no lane to the left: no boundary
@@ -113,20 +124,20 @@ def _build_marks(road: Road) -> RoadMarks:
     i0 = np.round(s0 / road.ds_m).astype(np.int64) % n
     i1 = np.round((s0 + DASH_M) / road.ds_m).astype(np.int64)
     i1 = i1 % n if road.closed else np.minimum(i1, n - 1)
-    table = np.full((boundary.shape[1], periods), -1, np.int64)
-    ends, centre = [], []
-    for b in range(boundary.shape[1]):
-        ok = ~np.isnan(boundary[i0, b]) & ~np.isnan(boundary[i1, b])
-        table[b, ok] = np.arange(int(ok.sum())) + len(ends)
-        ends.extend(np.stack([i0[ok], i1[ok]], axis=1))
-        centre.extend(np.stack([boundary[i0[ok], b], boundary[i1[ok], b]], axis=1))
-    ends_i = np.array(ends, np.int64).reshape(-1, 2)
+    ok = ~np.isnan(boundary[i0]) & ~np.isnan(boundary[i1])  # (periods, boundaries)
+    # Dashes in period order, boundaries right to left within a period: the dashes of a window
+    # of periods are one slice. The wear lottery numbers are drawn boundary by boundary (the
+    # order of the first datasets), so a seed wears the same dashes as it always did.
+    k, b = np.nonzero(ok)
+    u = np.empty(ok.shape)
+    u.T[ok.T] = np.random.default_rng(20240601).random(len(k))
+    ends_i = np.stack([i0[k], i1[k]], axis=1)[:, _DASH_END]
     return RoadMarks(
         samples=samples,
-        dash_table=table,
-        dash_ends=samples[ends_i][..., :5],
-        dash_centre_m=np.array(centre, float).reshape(-1, 2),
-        dash_u=np.random.default_rng(20240601).random(len(ends_i)),
+        dash_start=np.concatenate([[0], np.cumsum(ok.sum(axis=1))]),
+        dash_corners=samples[ends_i][..., :5],
+        dash_centre_m=np.stack([boundary[i0[k], b], boundary[i1[k], b]], axis=1)[:, _DASH_END],
+        dash_u=u[k, b],
     )
 
 
@@ -195,6 +206,25 @@ def host_to_raster(spec: RasterSpec, host: VehicleState) -> np.ndarray:
     return spec.G @ world_to_host
 
 
+def _lift(spec: RasterSpec, host: VehicleState) -> np.ndarray:
+    """(5, 6): (x, y, 1, nx, ny) of a road sample -> (A, B), the raster point of the sample
+    and its derivative along the normal (A + d B is d metres left of it): host_to_raster's Q
+    in both halves, multiplied out in plain Python (one numpy call instead of five)."""
+    (g00, g01, g02), (g10, g11, g12), (g20, g21, g22) = _rows(spec)
+    c, s = math.cos(host.yaw_rad), math.sin(host.yaw_rad)
+    tx, ty = -(c * host.x_m + s * host.y_m), s * host.x_m - c * host.y_m
+    q0 = (g00 * c - g01 * s, g10 * c - g11 * s, g20 * c - g21 * s)  # Q's columns
+    q1 = (g00 * s + g01 * c, g10 * s + g11 * c, g20 * s + g21 * c)
+    q2 = (g00 * tx + g01 * ty + g02, g10 * tx + g11 * ty + g12, g20 * tx + g21 * ty + g22)
+    return np.array([(*q0, 0.0, 0.0, 0.0), (*q1, 0.0, 0.0, 0.0), (*q2, 0.0, 0.0, 0.0),
+                     (0.0, 0.0, 0.0, *q0), (0.0, 0.0, 0.0, *q1)])  # fmt: skip
+
+
+@functools.lru_cache(maxsize=16)
+def _rows(spec: RasterSpec) -> tuple:
+    return tuple(tuple(row) for row in spec.G.tolist())
+
+
 # ---------------------------------------------------------------------- drawing
 @functools.lru_cache(maxsize=32)
 def _window_offsets(n: int, ds_m: float, closed: bool, cfg: RasterConfig) -> np.ndarray:
@@ -206,6 +236,18 @@ def _window_offsets(n: int, ds_m: float, closed: bool, cfg: RasterConfig) -> np.
         x += max(ds_m, cfg.spacing_per_m * x)
     rel = np.concatenate([np.arange(-int(cfg.behind_m / ds_m), 0), np.unique(ahead)])
     return rel[rel - rel[0] < n - 1] if closed else rel
+
+
+@functools.lru_cache(maxsize=64)
+def _strip_index(samples: int) -> np.ndarray:
+    """(4, 2 * samples) rows into a frame's (samples * 8) line points: the outlines of the
+    edge lines (right, left), the shoulders and the asphalt, each out along one line and back
+    along the other."""
+    k = np.arange(samples) * 8
+    return np.array([np.concatenate([k + a, k[::-1] + b]) for a, b in _STRIPS])
+
+
+_STRIPS = ((2, 3), (4, 5), (0, 7), (1, 6))  # line pairs bounding the four strips
 
 
 def _clip(poly: np.ndarray, w_clip: float) -> np.ndarray:
@@ -228,21 +270,19 @@ def _fixed(h: np.ndarray) -> np.ndarray:
     return np.rint(h[..., :2] * ((1 << SHIFT) / h[..., 2:3])).astype(np.int32)
 
 
-_TO_RIGHT = np.array([1.0, 1, 1, 1, 0, 0, 0, 0])  # which of the 8 lines hang on the right edge
-_PAINT = np.array([0.0, 0, 0, 1, -1, 0, 0, 0])  # the inner sides of the two edge lines
-
-
 def draw_ground(
     raster: np.ndarray, road: Road, host: VehicleState, spec: RasterSpec, look: Appearance,
     cfg: RasterConfig,
 ) -> None:
     """Draw shoulders, asphalt, edge lines and dashed lane lines into `raster` (already filled
-    with grass), in place."""
+    with grass), in place.
+
+    A frame is a few numpy calls whatever the road: one gather of the window's samples, one
+    product that takes them to the raster, one fixed-point conversion of every vertex (lines
+    and dashes together) and one gather of the strips' outlines; their count, not their size,
+    is what a frame costs."""
     marks = road_marks(road)
-    Q = host_to_raster(spec, host)
-    # One matrix takes (x, y, 1, nx, ny) to the raster point A of the centreline and B = dA/dd.
-    lift = np.zeros((5, 6))
-    lift[:3, :3], lift[3:, 3:] = Q.T, Q[:, :2].T
+    lift = _lift(spec, host)
     n = len(marks.samples)
     rel = _window_offsets(n, road.ds_m, road.closed, cfg)
     s_host = host.s_m
@@ -259,13 +299,10 @@ def draw_ground(
         return
     smp = marks.samples[idx]
     ab = smp[:, :5] @ lift  # (K, 6)
-    # Lines, right to left: shoulder, edge, edge line (outer, inner) | the same on the left.
     # Painted lines are kept >= 1 raster px wide so that far ones do not break up.
     px_m = 1.0 / abs(spec.G[0, 1])  # metres per raster px at w = 1 (w scales it)
     paint = np.maximum(look.marking_width_m, ab[:, 2] * px_m)
-    e = EDGE_INSET_M
-    const = np.array([-SHOULDER_M, 0.0, e, e, -e, -e, 0.0, SHOULDER_M])
-    d = smp[:, 5:6] * _TO_RIGHT + smp[:, 6:7] * (1.0 - _TO_RIGHT) + const + paint[:, None] * _PAINT
+    d = smp[:, 5:] + paint[:, None] * _PAINT
     P = ab[:, None, :3] + d[:, :, None] * ab[:, None, 3:]  # (K, 8, 3)
 
     start, clip = 0, False
@@ -273,55 +310,60 @@ def draw_ground(
         # Drop the leading samples that lie wholly before the nearest visible ground (w below
         # w_visible is never seen): usually that removes everything behind the clip line, so
         # the strips need no clipping.
-        host_j = int(np.searchsorted(rel, 0))
-        seen = P[: host_j + 8, ::7, 2].max(axis=1) > spec.w_visible
-        start = max(int(np.argmax(seen)) - 1, 0) if seen.any() else max(len(seen) - 1, 0)
+        host_j = int(cfg.behind_m / road.ds_m) if road.closed else int(np.searchsorted(rel, 0))
+        w_far = P[: host_j + 8, ::7, 2].max(axis=1).tolist()
+        first = next((j for j, w in enumerate(w_far) if w > spec.w_visible), None)
+        start = max(first - 1, 0) if first is not None else max(len(w_far) - 1, 0)
         clip = bool(P[start:, ::7, 2].min() < spec.w_clip)
     P = P[start:]
+    dashes = _dashes(marks, road, s_host, lift, look, cfg, spec.w_clip, px_m)
     if clip:
         def strip(a: int, b: int) -> np.ndarray:
             return _fixed(_clip(np.concatenate([P[:, a], P[::-1, b]]), spec.w_clip))
-    else:
-        F = _fixed(P)
 
-        def strip(a: int, b: int) -> np.ndarray:
-            return np.concatenate([F[:, a], F[::-1, b]])
-
-    lines = [strip(2, 3), strip(4, 5)]
-    lines.extend(_dashes(marks, road, s_host, lift, look, cfg, spec.w_clip, px_m))
-    for polys, colour in (([strip(0, 7)], look.shoulder_bgr), ([strip(1, 6)], look.road_bgr),
-                          (lines, look.marking_colour)):
+        right, left, shoulders, asphalt = (strip(a, b) for a, b in _STRIPS)
+        quads = list(_fixed(dashes))
+    else:  # one conversion of every vertex, lines and dashes
+        F = _fixed(np.concatenate([P.reshape(-1, 3), dashes.reshape(-1, 3)]))
+        right, left, shoulders, asphalt = F[_strip_index(len(P))]
+        quads = list(F[P.shape[0] * 8 :].reshape(-1, 4, 2))
+    for polys, colour in (([shoulders], look.shoulder_bgr), ([asphalt], look.road_bgr),
+                          ([right, left, *quads], look.marking_colour)):
         polys = [p for p in polys if len(p) >= 3]  # clipping can leave nothing
         if polys:
             cv2.fillPoly(raster, polys, colour, cv2.LINE_8, SHIFT)
 
 
+def _dash_rows(marks: RoadMarks, road: Road, s_m: float, cfg: RasterConfig) -> slice | np.ndarray:
+    """Rows of the dashes in the window [s_m - behind, s_m + dash range]: a slice unless the
+    window wraps round a loop's start."""
+    periods = len(marks.dash_start) - 1
+    lo = math.ceil((s_m - cfg.behind_m) / DASH_PERIOD_M)
+    hi = math.floor((s_m + min(cfg.dash_range_m, cfg.ahead_m)) / DASH_PERIOD_M) + 1
+    if not road.closed:
+        lo, hi = max(lo, 0), max(min(hi, periods), 0)
+    elif lo < 0 or hi > periods:
+        k = np.arange(lo, hi) % periods
+        return np.concatenate([np.arange(marks.dash_start[i], marks.dash_start[i + 1]) for i in k])
+    return slice(int(marks.dash_start[lo]), int(marks.dash_start[max(hi, lo)]))
+
+
 def _dashes(marks: RoadMarks, road: Road, s_m: float, lift: np.ndarray, look: Appearance,
             cfg: RasterConfig, w_clip: float | None, px_m: float) -> np.ndarray:
-    """Fixed-point quads (M, 4, 2) of the dashes in the window that the wear left."""
-    table = marks.dash_table
-    if len(marks.dash_u) == 0:
-        return table[:0, :0].reshape(0, 4, 2).astype(np.int32)
-    periods = table.shape[1]
-    k = np.arange(
-        math.ceil((s_m - cfg.behind_m) / DASH_PERIOD_M),
-        math.floor((s_m + min(cfg.dash_range_m, cfg.ahead_m)) / DASH_PERIOD_M) + 1,
-    )
-    k = k % periods if road.closed else k[(k >= 0) & (k < periods)]
-    rows = table[:, k].ravel()
-    rows = rows[rows >= 0]
+    """Homogeneous raster quads (M, 4, 3) of the dashes in the window that the wear left."""
+    rows = _dash_rows(marks, road, s_m, cfg)
+    corners, centre = marks.dash_corners[rows], marks.dash_centre_m[rows]
     if look.dash_missing_fraction > 0:
         phase = (look.wear_seed * 0.6180339887498949) % 1.0
-        rows = rows[(marks.dash_u[rows] + phase) % 1.0 >= look.dash_missing_fraction]
-    ab = marks.dash_ends[rows] @ lift  # (M, 2, 6)
-    half = np.maximum(look.marking_width_m, ab[..., 2:3] * px_m) / 2  # >= 1 raster px wide
-    centre = marks.dash_centre_m[rows][..., None]
-    lo = ab[..., :3] + (centre - half) * ab[..., 3:]
-    hi = ab[..., :3] + (centre + half) * ab[..., 3:]
-    quads = np.concatenate([lo, hi[:, ::-1]], axis=1)  # (M, 4, 3)
-    if w_clip is not None:
-        quads = quads[quads[:, :, 2].min(axis=1) >= w_clip]
-    return _fixed(quads)
+        kept = (marks.dash_u[rows] + phase) % 1.0 >= look.dash_missing_fraction
+        corners, centre = corners[kept], centre[kept]
+    ab = corners @ lift  # (M, 4, 6)
+    # Each corner at d = centre -/+ half the paint width (>= 1 raster px).
+    side = np.maximum(look.marking_width_m, ab[..., 2] * px_m) * _DASH_SIDE
+    quads = ab[..., :3] + (centre + side)[..., None] * ab[..., 3:]
+    if w_clip is not None and len(quads) and quads[..., 2].min() < w_clip:
+        quads = quads[quads[..., 2].min(axis=1) >= w_clip]
+    return quads
 
 
 __all__ = [

@@ -211,21 +211,38 @@ def render(
 
 def _post(img: np.ndarray, app: Appearance, step: int) -> np.ndarray:
     """Brightness, blur and sensor noise; the noise is a crop of a fixed Gaussian tile at an
-    offset drawn from (noise_seed, step), so it is deterministic and fresh each frame."""
+    offset hashed from (noise_seed, step), so it is deterministic and fresh each frame."""
     if app.gain != 1.0 or app.bias != 0.0:
-        table = np.clip(np.rint(np.arange(256) * app.gain + app.bias), 0, 255).astype(np.uint8)
-        cv2.LUT(img, table, dst=img)
+        cv2.LUT(img, _gain_table(app.gain, app.bias), dst=img)
     if app.blur_sigma_px > 0:
         k = 2 * math.ceil(2 * app.blur_sigma_px) + 1
         img = cv2.GaussianBlur(img, (k, k), app.blur_sigma_px)
     if app.noise_sigma > 0:
         h, w = img.shape[:2]
         tile = _noise_tile(h, w)
-        rng = np.random.default_rng((app.noise_seed, step))
-        dy, dx = int(rng.integers(0, h)), int(rng.integers(0, w))
+        dy, dx = _noise_offset(app.noise_seed, step, h, w)
         crop = tile[dy : dy + h, dx : dx + w]
         img = cv2.addWeighted(img, 1.0, crop, app.noise_sigma / _NOISE_UNIT, 0.0, dtype=cv2.CV_8U)
     return img
+
+
+@functools.lru_cache(maxsize=16)
+def _gain_table(gain: float, bias: float) -> np.ndarray:
+    """The 256-entry uint8 look-up table of v -> gain * v + bias, rounded and clipped."""
+    return np.clip(np.rint(np.arange(256) * gain + bias), 0, 255).astype(np.uint8)
+
+
+_MASK64 = (1 << 64) - 1
+
+
+def _noise_offset(seed: int, step: int, height: int, width: int) -> tuple[int, int]:
+    """(row, col) in [0, height) x [0, width): SplitMix64's finaliser of (seed, step), in plain
+    Python (a numpy Generator per frame cost 10-60 µs, most of the noise's time)."""
+    z = (seed * 0x9E3779B97F4A7C15 + (step + 1) * 0xD1B54A32D192ED03) & _MASK64
+    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & _MASK64
+    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & _MASK64
+    z ^= z >> 31
+    return (z >> 32) % height, (z & 0xFFFFFFFF) % width
 
 
 _NOISE_UNIT = 32.0  # the tile stores N(0, 1) * 32 as int8 (clipped at 4 sigma)
@@ -260,33 +277,76 @@ _DETAILS = (
     + _rect(0, -0.5, (0.3, 0.42), (0.46, 0.52))
 )
 _CORNERS = np.array(_BOX + _DETAILS, dtype=float)
-_CORNERS4 = np.column_stack([_CORNERS, np.ones(len(_CORNERS))])  # homogeneous fractions
 # Polygons as corner cycles: the box's rear (-x), right (-y), front (+x), left (+y) and roof
 # faces (the bottom is never seen), then the details drawn over them.
 _FACES = np.array(
     [[0, 1, 3, 2], [0, 4, 5, 1], [4, 6, 7, 5], [2, 3, 7, 6], [1, 5, 7, 3]]
     + [list(range(8 + 4 * k, 12 + 4 * k)) for k in range(len(_DETAILS) // 4)]
 )
-_PARENT = np.array([0, 1, 2, 3, 4, 0, 2, 1, 3, 0, 0])  # box face each polygon lies on
+_PARENT = (0, 1, 2, 3, 4, 0, 2, 1, 3, 0, 0)  # box face each polygon lies on
 _SHADE = np.array([0, 1, 0, 1, 2, 0, 0, 1, 1, 0, 0])  # Appearance.vehicle_shading entry used
+_WINDOWS, _LIGHTS = range(5, 9), range(9, 11)  # detail polygons
+_WINDOW_PX, _LIGHT_PX = 6.0, 12.0  # car width (px) from which windows, lights are drawn
 # Box faces anti-aliased (their edges carry a far car's size), details aliased (cheaper).
-_LINE = np.where(np.arange(len(_FACES)) < 5, cv2.LINE_AA, cv2.LINE_8)
+_LINE = tuple(cv2.LINE_AA if k < 5 else cv2.LINE_8 for k in range(len(_FACES)))
 _GLASS_BGR = (52.0, 44.0, 38.0)  # tinted glass
 _LIGHT_BGR = (30.0, 30.0, 170.0)  # unlit rear lights
 
 
 @functools.lru_cache(maxsize=16)
-def _face_colours(app: Appearance) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(K0, K1, horizon): a polygon's colour is K0[face] + K1[face] * the car's body colour,
-    hazed towards the horizon colour."""
-    shade = np.array(app.vehicle_shading)[_SHADE][:, None]
-    k1 = np.where(np.arange(len(_FACES)) < 5, 1.0, 0.0)[:, None] * shade
-    k0 = np.zeros((len(_FACES), 3))
-    k0[5:9], k0[9:] = _GLASS_BGR, _LIGHT_BGR
-    return k0 * shade, k1, np.array(app.sky_horizon_bgr, float)
+def _corner_basis(height_m: float) -> np.ndarray:
+    """(7, corners, 4): a car's features q = (x, y, L cos yaw, L sin yaw, W cos yaw, W sin yaw,
+    1) -> the world (X, Y, Z, 1) of each box and detail corner, linearly (q @ basis)."""
+    fx, fy, fz = _CORNERS.T
+    basis = np.zeros((7, len(_CORNERS), 4))
+    basis[0, :, 0] = basis[1, :, 1] = basis[6, :, 3] = 1.0
+    basis[2, :, 0] = basis[3, :, 1] = fx
+    basis[4, :, 1], basis[5, :, 0] = fy, -fy
+    basis[6, :, 2] = fz * height_m
+    return basis
 
 
-_DETAIL_PX = np.array([6.0] * 4 + [12.0] * 2)  # car width (px) from which a detail is drawn
+@functools.lru_cache(maxsize=128)
+def _polygons(faces: int, windows: bool, lights: bool) -> tuple[int, ...]:
+    """Polygons drawn for a car whose visible box faces are the bits of `faces` (bit k: box
+    face k), details included where they are large enough."""
+    return tuple(
+        k for k, parent in enumerate(_PARENT)
+        if faces >> parent & 1 and (k < 5 or (windows if k in _WINDOWS else lights))
+    )  # fmt: skip
+
+
+class _Paint(dict):
+    """vehicle id -> (body colour, unhazed polygon colours as int BGR tuples), on first sight."""
+
+    def __init__(self, app: Appearance) -> None:
+        super().__init__()
+        self.app = app
+        shade = np.array(app.vehicle_shading)[_SHADE][:, None]
+        self.k1 = np.where(np.arange(len(_FACES)) < 5, 1.0, 0.0)[:, None] * shade
+        k0 = np.zeros((len(_FACES), 3))
+        k0[5:9], k0[9:] = _GLASS_BGR, _LIGHT_BGR
+        self.k0 = k0 * shade
+        self.horizon = np.array(app.sky_horizon_bgr, float)
+
+    def __missing__(self, vehicle_id: str):
+        colour = self.k0 + self.k1 * np.array(self.app.vehicle_colour(vehicle_id), float)
+        self[vehicle_id] = (colour, [tuple(c) for c in np.rint(colour).astype(int).tolist()])
+        return self[vehicle_id]
+
+    def hazed(self, vehicle_id: str, dist_m: float) -> list:
+        """Polygon colours of the car seen from dist_m: faded towards the horizon colour."""
+        colour, fill = self[vehicle_id]
+        far = dist_m - _HAZE_START_M
+        if self.app.haze <= 0 or far <= 0:
+            return fill
+        alpha = self.app.haze * -math.expm1(-far / self.app.haze_distance_m)
+        return np.rint(colour + alpha * (self.horizon - colour)).astype(int).tolist()
+
+
+@functools.lru_cache(maxsize=16)
+def _paint(app: Appearance) -> _Paint:
+    return _Paint(app)
 
 
 def _draw_vehicles(
@@ -295,77 +355,82 @@ def _draw_vehicles(
 ) -> None:
     """Agents as shaded boxes (rear/front, side and roof faces), painted far to near.
 
-    Each step is one numpy call over the cars (all of them for the cull, then those in view):
-    with one or two cars in view, the usual frame, the cost is the number of calls, not their
-    size."""
+    The usual frame shows one or two of the cars, so the cull and the choice of faces run in
+    plain Python per car, and the numpy work (one projection of every corner of the cars in
+    view) is a handful of calls whatever the number of cars."""
     host = snapshot.host
-    table = _colour_table(app)
-    a = np.array([(v.x_m, v.y_m, v.yaw_rad, v.length_m, v.width_m, *table[v.id])
-                  for v in snapshot.agents])
     height = app.vehicle_height_m
-    # M: world (x, y, z, 1) -> camera frame, through the host frame.
+    # M: world (x, y, z, 1) -> camera frame, through the host frame (R (p_host - t)), in
+    # plain Python: it is twelve numbers, and the cull below reads them one car at a time.
     c, s = math.cos(host.yaw_rad), math.sin(host.yaw_rad)
-    M = model.R @ np.array([[c, s, 0, -(c * host.x_m + s * host.y_m)],
-                            [-s, c, 0, s * host.x_m - c * host.y_m], [0, 0, 1, 0]])
-    M[:, 3] -= model.R @ model.t
-    Mxy, up = M[:, :2].T, M[:, 2]
-    # Cull on the bounding sphere first (behind the near plane, beyond range, outside the
-    # frustum): the rest is done for the cars in view only.
-    base = a[:, :2] @ Mxy + M[:, 3]  # ground centre, camera frame
-    centre = base + up * (height / 2)
-    radius = 0.5 * np.sqrt((a[:, 3:5] ** 2).sum(axis=1) + height**2)
+    tx, ty = -(c * host.x_m + s * host.y_m), s * host.x_m - c * host.y_m
+    rows = [(r0 * c - r1 * s, r0 * s + r1 * c, r2, r0 * tx + r1 * ty - rt)
+            for (r0, r1, r2), rt in _extrinsics(model)]  # fmt: skip
+    M = np.array(rows)
+    # Rows of M for a car's centre at half its height (the bounding sphere's centre).
+    (x0, x1, x2, x3), (y0, y1, y2, y3), (z0, z1, z2, z3) = rows
+    x3, y3, z3 = x3 + x2 * height / 2, y3 + y2 * height / 2, z3 + z2 * height / 2
     cos_h, sin_h = _half_fov(camera)
-    z = centre[:, 2]
-    keep = (z > camera.near_m - radius) & (z < camera.vehicle_range_m)
-    keep &= np.abs(centre[:, 0]) * cos_h - z * sin_h < radius
-    if not keep.all():
-        if not keep.any():
-            return
-        a, base, centre = a[keep], base[keep], centre[keep]
-    n = len(a)
-    cy, sy = np.cos(a[:, 2]), np.sin(a[:, 2])
-    rot = np.stack([cy, sy, -sy, cy], axis=1).reshape(n, 2, 2)  # world -> car frame rotation
-    # Corner = fractions (fx, fy, fz, 1) @ [length * x axis; width * y axis; height * up; base].
-    frame = np.empty((n, 4, 3))
-    frame[:, :2] = (rot @ Mxy) * a[:, 3:5, None]
-    frame[:, 2], frame[:, 3] = height * up, base
-    # Visible faces: the camera's position in each car's frame (world xy, rotated by -yaw).
-    eye_w = np.array([host.x_m + c * model.t[0] - s * model.t[1],
-                      host.y_m + s * model.t[0] + c * model.t[1]])
-    eye = (rot @ (eye_w - a[:, :2])[:, :, None])[..., 0]
-    half = a[:, 3:5] / 2
-    faces = np.empty((n, 5), bool)  # rear, right, front, left, roof
-    faces[:, :2], faces[:, 2:4], faces[:, 4] = eye < -half, eye > half, model.t[2] > height
-    vis = faces[:, _PARENT]
-    dist = np.sqrt((centre * centre).sum(axis=1))
-    # Details only where they span a few pixels: windows from 6 px of car width, lights 12 px.
-    vis[:, 5:] &= (model.K[0, 0] * a[:, 4] / np.maximum(dist, 1e-3))[:, None] > _DETAIL_PX
-    order = np.argsort(-dist)  # painter's algorithm: far cars first
-    car, face = np.nonzero(vis[order])
-    car = order[car]
-    k0, k1, horizon = _face_colours(app)
-    colour = k0[face] + k1[face] * a[car, 5:8]
-    if app.haze > 0:  # fade towards the horizon colour with distance
-        alpha = app.haze * -np.expm1(-np.maximum(dist - _HAZE_START_M, 0) / app.haze_distance_m)
-        colour += alpha[car, None] * (horizon - colour)
-    fill = np.rint(colour).astype(np.int32).tolist()
-    uvw = _CORNERS4 @ (frame @ _fixed_point_K(model))  # (m, corners, 3)
-    if uvw[..., 2].min() >= camera.near_m:  # (the third row of K is 0 0 1: w is depth)
+    near, far = camera.near_m, camera.vehicle_range_m
+    # The camera in the world, to pick the faces that look at it.
+    tx, ty = float(model.t[0]), float(model.t[1])
+    eye_x, eye_y = host.x_m + c * tx - s * ty, host.y_m + s * tx + c * ty
+    roof = 16 if model.t[2] > height else 0
+    focal = model.K[0, 0]
+    paint = _paint(app)
+    seen = []  # (distance, features, polygons, colours)
+    for v in snapshot.agents:
+        # Cull on the bounding sphere: behind the near plane, beyond range, outside the frustum.
+        z = z0 * v.x_m + z1 * v.y_m + z3
+        r = 0.5 * math.sqrt(v.length_m * v.length_m + v.width_m * v.width_m + height * height)
+        if z <= near - r or z >= far:
+            continue
+        xc = x0 * v.x_m + x1 * v.y_m + x3
+        if abs(xc) * cos_h - z * sin_h >= r:
+            continue
+        cy, sy = math.cos(v.yaw_rad), math.sin(v.yaw_rad)
+        dx, dy = eye_x - v.x_m, eye_y - v.y_m
+        ahead, left = dx * cy + dy * sy, dy * cy - dx * sy  # the camera in the car's frame
+        hl, hw = v.length_m / 2, v.width_m / 2
+        faces = roof | (ahead < -hl) | (left < -hw) << 1 | (ahead > hl) << 2 | (left > hw) << 3
+        yc = y0 * v.x_m + y1 * v.y_m + y3
+        dist = math.sqrt(xc * xc + yc * yc + z * z)
+        width_px = focal * v.width_m / max(dist, 1e-3)
+        polys = _polygons(faces, width_px > _WINDOW_PX, width_px > _LIGHT_PX)
+        q = (v.x_m, v.y_m, v.length_m * cy, v.length_m * sy, v.width_m * cy, v.width_m * sy, 1.0)
+        seen.append((dist, q, polys, paint.hazed(v.id, dist)))
+    if not seen:
+        return
+    seen.sort(key=lambda item: -item[0])  # painter's algorithm: far cars first
+    q = np.array([item[1] for item in seen])
+    basis = _corner_basis(height)
+    uvw = (q @ (basis @ (_fixed_point_K(model) @ M).T).reshape(7, -1)).reshape(len(q), -1, 3)
+    if uvw[..., 2].min() >= near:  # (the third row of K is 0 0 1: w is depth)
         uv = cv2.convertPointsFromHomogeneous(uvw.reshape(-1, 1, 3).astype(np.float32))
-        fixed = np.rint(uv[:, 0]).astype(np.int32)
-        polys = fixed[car[:, None] * len(_CORNERS) + _FACES[face]]
-    else:  # some car reaches behind the near plane: clip its faces there
-        pc = _CORNERS4 @ frame  # camera frame
-        polys = [_clip_near(pc[k, _FACES[f]], model.K, camera.near_m) for k, f in zip(car, face)]
-    for poly, rgb, line in zip(polys, fill, _LINE[face].tolist()):
-        if poly is not None:
-            cv2.fillConvexPoly(img, poly, rgb, line, SHIFT)
+        fixed = np.rint(uv[:, 0]).astype(np.int32).reshape(len(q), -1, 2)
+        for corners, (_, _, polys, fill) in zip(fixed, seen):
+            for k in polys:
+                cv2.fillConvexPoly(img, corners[_FACES[k]], fill[k], _LINE[k], SHIFT)
+        return
+    # Some car reaches behind the near plane: clip its faces there.
+    pc = (q @ (basis @ M.T).reshape(7, -1)).reshape(len(q), -1, 3)  # camera frame
+    for corners, (_, _, polys, fill) in zip(pc, seen):
+        for k in polys:
+            poly = _clip_near(corners[_FACES[k]], model.K, near)
+            if poly is not None:
+                cv2.fillConvexPoly(img, poly, fill[k], _LINE[k], SHIFT)
+
+
+@functools.lru_cache(maxsize=16)
+def _extrinsics(model: CameraModel) -> tuple:
+    """((R's row, (R t)'s entry) for each camera axis) as plain floats."""
+    return tuple(zip(map(tuple, model.R.tolist()), (model.R @ model.t).tolist()))
 
 
 @functools.lru_cache(maxsize=16)
 def _fixed_point_K(model: CameraModel) -> np.ndarray:
-    """K's transpose with the pixel rows scaled to SHIFT fractional bits (cv2's fixed point)."""
-    return model.K.T * [1 << SHIFT, 1 << SHIFT, 1]
+    """K with its pixel rows scaled to SHIFT fractional bits (cv2's fixed point)."""
+    return model.K * np.array([[1 << SHIFT], [1 << SHIFT], [1]])
 
 
 @functools.lru_cache(maxsize=16)
@@ -374,22 +439,6 @@ def _half_fov(camera: CameraConfig) -> tuple[float, float]:
     half = math.atan((camera.width_px * 0.53 + 2) / camera.focal_px)
     return math.cos(half), math.sin(half)
 
-
-class _ColourTable(dict):
-    """vehicle id -> base colour, filled on first sight (looked up per car and frame)."""
-
-    def __init__(self, app: Appearance) -> None:
-        super().__init__()
-        self.app = app
-
-    def __missing__(self, vehicle_id: str):
-        self[vehicle_id] = self.app.vehicle_colour(vehicle_id)
-        return self[vehicle_id]
-
-
-@functools.lru_cache(maxsize=16)
-def _colour_table(app: Appearance) -> _ColourTable:
-    return _ColourTable(app)
 
 def _clip_near(face: np.ndarray, K: np.ndarray, near_m: float) -> np.ndarray | None:
     """A camera-frame face (4, 3) clipped to Z >= near_m and projected (fixed-point pixels)."""
