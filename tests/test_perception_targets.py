@@ -68,6 +68,21 @@ def test_encode_decode_round_trip(set_name: str) -> None:
     np.testing.assert_allclose(as_tensor["angle"], labels["angle"], atol=1e-5)
 
 
+@pytest.mark.parametrize("set_name", ["paper5", "deepdriving14"])
+def test_decode_one_is_decode_of_one_frame(set_name: str) -> None:
+    """The closed loop's plain-Python decode gives decode's values, bit for bit, in range,
+    out of it (clipped) and for NaN."""
+    outputs = np.random.default_rng(3).uniform(-0.2, 1.2, (50, T.NUM_OUTPUTS)).astype(np.float32)
+    outputs[0, :] = np.nan
+    batch = T.decode(outputs, set_name)
+    for row, frame in enumerate(outputs):
+        one = T.decode_one(frame.tolist(), set_name)
+        assert list(one) == list(batch)
+        for name, value in one.items():
+            assert type(value) is float
+            np.testing.assert_array_equal(value, batch[name][row], err_msg=name)
+
+
 def test_out_of_range_values_are_clipped() -> None:
     labels = {"angle": [2.0], "to_middle": [-20.0], "d1": [120.0], "d2": [-1.0], "d3": [40.0]}
     back = T.decode(T.encode(labels, "paper5"), "paper5")

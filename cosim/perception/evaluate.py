@@ -29,6 +29,7 @@ from cosim.perception.targets import (
     DIST_NAMES,
     PAPER5_NAMES,
     decode,
+    decode_one,
     indicator_names,
 )
 
@@ -243,8 +244,7 @@ class Predictor:
         with torch.inference_mode():
             self._fill(image_bgr, self._hwc)
             y = self.model(self._input.to(self.device))
-        values = decode(y[0].float().cpu().numpy(), self.indicator_set)
-        return {k: float(v) for k, v in values.items()}
+        return decode_one(y[0].tolist(), self.indicator_set)
 
     def predict_batch(self, images_bgr: Sequence[np.ndarray] | np.ndarray) -> dict[str, np.ndarray]:
         """Several frames → {indicator name: (N,) array}."""

@@ -24,7 +24,7 @@ outside them.
 from __future__ import annotations
 
 import functools
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -166,6 +166,22 @@ def decode(outputs: np.ndarray | torch.Tensor, set_name: str) -> dict[str, np.nd
     # loop decodes one frame per perception step; per-slot numpy calls cost ~13 µs each).
     x = np.clip((y[..., index] - offset) / scale, lo, hi)
     return {name: x[..., k] for k, name in enumerate(names)}
+
+
+def decode_one(outputs: Sequence[float], set_name: str) -> dict[str, float]:
+    """One frame's 14 outputs (plain floats) → {name: value}: `decode` in plain Python, the
+    same float64 arithmetic (the closed loop's frame: numpy's per-call cost is most of it)."""
+    names, index, offset, scale, lo, hi = _decode_lists(set_name)
+    return {
+        name: min(max((outputs[i] - o) / s, a), b)
+        for name, i, o, s, a, b in zip(names, index, offset, scale, lo, hi)
+    }
+
+
+@functools.cache
+def _decode_lists(set_name: str) -> tuple:
+    names, *columns = _decode_table(set_name)
+    return (names, *(column.tolist() for column in columns))
 
 
 @functools.cache
