@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import math
 import weakref
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -101,7 +101,11 @@ class DeepDrivingIndicators:
 
     def as_dict(self) -> dict[str, float]:
         """Dataset label names (cosim.perception.targets.DEEPDRIVING14_NAMES), in order."""
-        return asdict(self)
+        # (dataclasses.asdict deep-copies field by field: 15 µs a call, once per stored frame)
+        return {name: getattr(self, name) for name in _DD_FIELDS}
+
+
+_DD_FIELDS = tuple(f.name for f in fields(DeepDrivingIndicators))
 
 
 @dataclass(frozen=True)

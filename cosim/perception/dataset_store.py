@@ -99,7 +99,10 @@ class DatasetWriter:
             "seed": seed,
         }
         json.dumps(self.settings)  # fail now, not at close(), on non-JSON settings
-        self._frames: list[np.ndarray] = []
+        # One shard's frames, allocated on the first append and reused for every shard: a
+        # fresh 44 MB array per shard cost ~11,000 page faults, 0.15-0.35 s on this VM.
+        self._buffer: np.ndarray | None = None
+        self._buffered = 0  # frames in _buffer
         self._rows: list[list[str]] = []
         self._shards: list[dict[str, Any]] = []
         self._tracks: set[str] = set()
@@ -115,7 +118,7 @@ class DatasetWriter:
     @property
     def count(self) -> int:
         """Frames stored so far, including those not yet flushed to a shard."""
-        return sum(s["count"] for s in self._shards) + len(self._frames)
+        return sum(s["count"] for s in self._shards) + self._buffered
 
     def _recover(self) -> None:
         manifest = self.root / MANIFEST
@@ -166,21 +169,24 @@ class DatasetWriter:
         missing = [n for n in LABEL_NAMES if n not in labels]
         if missing:
             raise ValueError(f"labels lack {', '.join(missing)}")
-        k, i = len(self._shards), len(self._frames)
+        k, i = len(self._shards), self._buffered
         values = [repr(float(labels[n])) for n in LABEL_NAMES]
         self._rows.append([str(k), str(i), str(track), str(scenario), repr(float(t_s)), *values])
-        self._frames.append(np.array(image_bgr, copy=True))
+        if self._buffer is None:
+            self._buffer = np.empty((self.shard_size, self.height, self.width, 3), np.uint8)
+        self._buffer[i] = image_bgr
+        self._buffered += 1
         self._tracks.add(str(track))
         self._scenarios.add(str(scenario))
-        if len(self._frames) >= self.shard_size:
+        if self._buffered >= self.shard_size:
             self.flush()
 
     def flush(self) -> None:
         """Write the buffered frames as the next shard (atomically), then append their rows."""
-        if not self._frames:
+        if not self._buffered:
             return
         name = shard_name(len(self._shards))
-        frames = np.stack(self._frames)
+        frames = self._buffer[: self._buffered]
         atomic_write(self.root / name, lambda f: np.save(f, frames), mode="wb")
         labels = self.root / LABELS
         with open(labels, "a", newline="") as f:
@@ -190,8 +196,8 @@ class DatasetWriter:
             writer.writerows(self._rows)
             f.flush()
             os.fsync(f.fileno())
-        self._shards.append({"file": name, "count": len(self._frames)})
-        self._frames, self._rows = [], []
+        self._shards.append({"file": name, "count": self._buffered})
+        self._buffered, self._rows = 0, []
 
     def close(self) -> Path:
         """Flush and write manifest.json (atomically, last). Returns the dataset folder."""
