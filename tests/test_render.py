@@ -173,6 +173,34 @@ def test_near_car_occludes_far_car(road: Road) -> None:
     assert np.array_equal(blocked_img, img2)
 
 
+@pytest.mark.parametrize(("ahead_m", "d_m", "yaw_rad"), [(12.0, 0.0, 0.0), (25.0, 3.5, 0.4),
+                                                       (8.0, -4.0, -0.9), (60.0, 4.0, 2.0)])
+def test_car_covers_the_projection_of_its_box(
+    road: Road, ahead_m: float, d_m: float, yaw_rad: float
+) -> None:
+    """The pixels a car changes span the pinhole projection u = f X / Z + c of its 8 box
+    corners (computed here from camera_model alone), to within the anti-aliased edge (1.5 px)."""
+    cam, height = CameraConfig(), LOOK.vehicle_height_m
+    host = car(road, "host", 50.0)
+    target = car(road, "target", 50.0 + ahead_m, d_m, yaw_rad)
+    changed = np.any(
+        render(scene(road, host, target), road, cam, LOOK) != render(scene(road, host), road, cam),
+        axis=-1,
+    )
+    model = camera_model(cam)
+    c, s = math.cos(target.yaw_rad), math.sin(target.yaw_rad)
+    corners = [(target.x_m + fx * target.length_m * c - fy * target.width_m * s,
+                target.y_m + fx * target.length_m * s + fy * target.width_m * c, fz * height)
+               for fx in (-0.5, 0.5) for fy in (-0.5, 0.5) for fz in (0.0, 1.0)]  # fmt: skip
+    host_frame = np.array([(x - host.x_m, y - host.y_m, z) for x, y, z in corners])  # yaw 0
+    cam_frame = (host_frame - model.t) @ model.R.T
+    uv = cam_frame[:, :2] / cam_frame[:, 2:] @ np.diag(model.K[[0, 1], [0, 1]]) + model.K[:2, 2]
+    uv = np.clip(uv, 0, [cam.width_px - 1, cam.height_px - 1])  # what is in the image of it
+    top, bottom, left, right = bbox(changed)
+    assert abs(left - uv[:, 0].min()) <= 1.5 and abs(right - uv[:, 0].max()) <= 1.5
+    assert abs(top - uv[:, 1].min()) <= 1.5 and abs(bottom - uv[:, 1].max()) <= 1.5
+
+
 def test_behind_and_out_of_view_cars_are_not_drawn(road: Road) -> None:
     host = car(road, "host", 100.0)
     cam = CameraConfig()
