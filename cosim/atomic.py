@@ -16,8 +16,16 @@ from pathlib import Path
 from typing import IO, Any
 
 
-def atomic_write(path: str | os.PathLike[str], write: Callable[[IO], Any], mode: str = "w") -> None:
-    """Call write(f) on a temporary file beside `path`, then rename it to `path`."""
+def atomic_write(
+    path: str | os.PathLike[str], write: Callable[[IO], Any], mode: str = "w",
+    *, uncache: bool = False,
+) -> None:
+    """Call write(f) on a temporary file beside `path`, then rename it to `path`.
+
+    uncache: once the file is on disk, drop its pages from the OS page cache (for large files
+    written once and read much later, like dataset shards: the next shard's writes then reuse
+    those pages; on this project's VM, writing 44 MB into fresh pages took 0.17-0.32 s, into
+    reused ones 0.04-0.06 s)."""
     path = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
@@ -25,6 +33,8 @@ def atomic_write(path: str | os.PathLike[str], write: Callable[[IO], Any], mode:
             write(f)
             f.flush()
             os.fsync(f.fileno())
+            if uncache and hasattr(os, "posix_fadvise"):  # (not on macOS or Windows)
+                os.posix_fadvise(f.fileno(), 0, 0, os.POSIX_FADV_DONTNEED)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

@@ -187,7 +187,7 @@ class DatasetWriter:
             return
         name = shard_name(len(self._shards))
         frames = self._buffer[: self._buffered]
-        atomic_write(self.root / name, lambda f: np.save(f, frames), mode="wb")
+        atomic_write(self.root / name, lambda f: np.save(f, frames), mode="wb", uncache=True)
         labels = self.root / LABELS
         with open(labels, "a", newline="") as f:
             writer = csv.writer(f)
