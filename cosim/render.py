@@ -334,14 +334,19 @@ class _Paint(dict):
         self[vehicle_id] = (colour, [tuple(c) for c in np.rint(colour).astype(int).tolist()])
         return self[vehicle_id]
 
-    def hazed(self, vehicle_id: str, dist_m: float) -> list:
-        """Polygon colours of the car seen from dist_m: faded towards the horizon colour."""
-        colour, fill = self[vehicle_id]
-        far = dist_m - _HAZE_START_M
-        if self.app.haze <= 0 or far <= 0:
-            return fill
-        alpha = self.app.haze * -math.expm1(-far / self.app.haze_distance_m)
-        return np.rint(colour + alpha * (self.horizon - colour)).astype(int).tolist()
+    def fills(self, cars: list[tuple[str, float]]) -> list:
+        """Polygon colours of each (vehicle id, distance) seen: faded towards the horizon
+        colour beyond the haze start (one numpy pass over all the hazed cars)."""
+        out = [self[vid][1] for vid, _ in cars]
+        far = [k for k, (_, dist) in enumerate(cars) if dist > _HAZE_START_M]
+        if self.app.haze > 0 and far:
+            colour = np.stack([self[cars[k][0]][0] for k in far])  # (cars, polygons, 3)
+            beyond = np.array([cars[k][1] for k in far]) - _HAZE_START_M
+            alpha = (self.app.haze * -np.expm1(-beyond / self.app.haze_distance_m))[:, None, None]
+            hazed = np.rint(colour + alpha * (self.horizon - colour)).astype(int).tolist()
+            for k, fill in zip(far, hazed):
+                out[k] = fill
+        return out
 
 
 @functools.lru_cache(maxsize=16)
@@ -378,7 +383,7 @@ def _draw_vehicles(
     roof = 16 if model.t[2] > height else 0
     focal = model.K[0, 0]
     paint = _paint(app)
-    seen = []  # (distance, features, polygons, colours)
+    seen = []  # (distance, features, polygons, vehicle id)
     for v in snapshot.agents:
         # Cull on the bounding sphere: behind the near plane, beyond range, outside the frustum.
         z = z0 * v.x_m + z1 * v.y_m + z3
@@ -398,23 +403,24 @@ def _draw_vehicles(
         width_px = focal * v.width_m / max(dist, 1e-3)
         polys = _polygons(faces, width_px > _WINDOW_PX, width_px > _LIGHT_PX)
         q = (v.x_m, v.y_m, v.length_m * cy, v.length_m * sy, v.width_m * cy, v.width_m * sy, 1.0)
-        seen.append((dist, q, polys, paint.hazed(v.id, dist)))
+        seen.append((dist, q, polys, v.id))
     if not seen:
         return
     seen.sort(key=lambda item: -item[0])  # painter's algorithm: far cars first
+    fills = paint.fills([(vid, dist) for dist, _, _, vid in seen])
     q = np.array([item[1] for item in seen])
     basis = _corner_basis(height)
     uvw = (q @ (basis @ (_fixed_point_K(model) @ M).T).reshape(7, -1)).reshape(len(q), -1, 3)
     if uvw[..., 2].min() >= near:  # (the third row of K is 0 0 1: w is depth)
         uv = cv2.convertPointsFromHomogeneous(uvw.reshape(-1, 1, 3).astype(np.float32))
         fixed = np.rint(uv[:, 0]).astype(np.int32).reshape(len(q), -1, 2)
-        for corners, (_, _, polys, fill) in zip(fixed, seen):
+        for corners, (_, _, polys, _), fill in zip(fixed, seen, fills):
             for k in polys:
                 cv2.fillConvexPoly(img, corners[_FACES[k]], fill[k], _LINE[k], SHIFT)
         return
     # Some car reaches behind the near plane: clip its faces there.
     pc = (q @ (basis @ M.T).reshape(7, -1)).reshape(len(q), -1, 3)  # camera frame
-    for corners, (_, _, polys, fill) in zip(pc, seen):
+    for corners, (_, _, polys, _), fill in zip(pc, seen, fills):
         for k in polys:
             poly = _clip_near(corners[_FACES[k]], model.K, near)
             if poly is not None:
