@@ -195,24 +195,19 @@ def metric_raster(size_px: tuple[int, int], metres_per_px: float, host_row_frac:
     return RasterSpec(G=G, shape=(height, width), w_visible=None, w_clip=None)
 
 
-def host_to_raster(spec: RasterSpec, host: VehicleState) -> np.ndarray:
-    """Q: network (x, y, 1) -> raster homogeneous, for this Host pose."""
+def world_to_host(host: VehicleState) -> tuple[float, float, float, float]:
+    """(c, s, tx, ty): network (x, y) -> the Host's frame is (c x + s y + tx, -s x + c y + ty)
+    (plain floats: the renderer multiplies them into its few matrices by hand)."""
     c, s = math.cos(host.yaw_rad), math.sin(host.yaw_rad)
-    world_to_host = np.array([
-        [c, s, -(c * host.x_m + s * host.y_m)],
-        [-s, c, s * host.x_m - c * host.y_m],
-        [0.0, 0.0, 1.0],
-    ])
-    return spec.G @ world_to_host
+    return c, s, -(c * host.x_m + s * host.y_m), s * host.x_m - c * host.y_m
 
 
 def _lift(spec: RasterSpec, host: VehicleState) -> np.ndarray:
     """(5, 6): (x, y, 1, nx, ny) of a road sample -> (A, B), the raster point of the sample
-    and its derivative along the normal (A + d B is d metres left of it): host_to_raster's Q
-    in both halves, multiplied out in plain Python (one numpy call instead of five)."""
+    and its derivative along the normal (A + d B is d metres left of it). Q = G @ world_to_host
+    fills both halves, multiplied out in plain Python (one numpy call instead of five)."""
     (g00, g01, g02), (g10, g11, g12), (g20, g21, g22) = _rows(spec)
-    c, s = math.cos(host.yaw_rad), math.sin(host.yaw_rad)
-    tx, ty = -(c * host.x_m + s * host.y_m), s * host.x_m - c * host.y_m
+    c, s, tx, ty = world_to_host(host)
     q0 = (g00 * c - g01 * s, g10 * c - g11 * s, g20 * c - g21 * s)  # Q's columns
     q1 = (g00 * s + g01 * c, g10 * s + g11 * c, g20 * s + g21 * c)
     q2 = (g00 * tx + g01 * ty + g02, g10 * tx + g11 * ty + g12, g20 * tx + g21 * ty + g22)
@@ -310,7 +305,7 @@ def draw_ground(
         # Drop the leading samples that lie wholly before the nearest visible ground (w below
         # w_visible is never seen): usually that removes everything behind the clip line, so
         # the strips need no clipping.
-        host_j = int(cfg.behind_m / road.ds_m) if road.closed else int(np.searchsorted(rel, 0))
+        host_j = int(np.searchsorted(rel, 0))  # the Host's sample in the window
         w_far = P[: host_j + 8, ::7, 2].max(axis=1).tolist()
         first = next((j for j, w in enumerate(w_far) if w > spec.w_visible), None)
         start = max(first - 1, 0) if first is not None else max(len(w_far) - 1, 0)
@@ -367,6 +362,6 @@ def _dashes(marks: RoadMarks, road: Road, s_m: float, lift: np.ndarray, look: Ap
 
 
 __all__ = [
-    "RasterConfig", "RasterSpec", "RoadMarks", "draw_ground", "host_to_raster",
+    "RasterConfig", "RasterSpec", "RoadMarks", "draw_ground",
     "metric_raster", "perspective_raster", "road_marks",
 ]

@@ -23,7 +23,14 @@ import cv2
 import numpy as np
 
 from cosim.appearance import Appearance
-from cosim.birdseye import SHIFT, RasterConfig, RasterSpec, draw_ground, perspective_raster
+from cosim.birdseye import (
+    SHIFT,
+    RasterConfig,
+    RasterSpec,
+    draw_ground,
+    perspective_raster,
+    world_to_host,
+)
 from cosim.road import Road
 from cosim.state import Snapshot
 
@@ -367,8 +374,7 @@ def _draw_vehicles(
     height = app.vehicle_height_m
     # M: world (x, y, z, 1) -> camera frame, through the host frame (R (p_host - t)), in
     # plain Python: it is twelve numbers, and the cull below reads them one car at a time.
-    c, s = math.cos(host.yaw_rad), math.sin(host.yaw_rad)
-    tx, ty = -(c * host.x_m + s * host.y_m), s * host.x_m - c * host.y_m
+    c, s, tx, ty = world_to_host(host)
     rows = [(r0 * c - r1 * s, r0 * s + r1 * c, r2, r0 * tx + r1 * ty - rt)
             for (r0, r1, r2), rt in _extrinsics(model)]  # fmt: skip
     M = np.array(rows)
@@ -378,8 +384,8 @@ def _draw_vehicles(
     cos_h, sin_h = _half_fov(camera)
     near, far = camera.near_m, camera.vehicle_range_m
     # The camera in the world, to pick the faces that look at it.
-    tx, ty = float(model.t[0]), float(model.t[1])
-    eye_x, eye_y = host.x_m + c * tx - s * ty, host.y_m + s * tx + c * ty
+    mount_x, mount_y = float(model.t[0]), float(model.t[1])
+    eye_x, eye_y = host.x_m + c * mount_x - s * mount_y, host.y_m + s * mount_x + c * mount_y
     roof = 16 if model.t[2] > height else 0
     focal = model.K[0, 0]
     paint = _paint(app)
