@@ -137,7 +137,7 @@ def bench_train(quick: bool) -> dict:
 def bench_eval(quick: bool) -> dict:
     import numpy as np
 
-    from cosim.perception.evaluate import Predictor
+    from cosim.perception.predictor import Predictor
 
     if not SHIPPED.is_file():
         return {"skipped": f"{SHIPPED} missing"}

@@ -14,9 +14,9 @@ import json
 import statistics
 import time
 
-from cosim.bridge import Bridge, HostPose
-from cosim.config import config_from_dict
-from cosim.experiment import prepare
+from cosim.bridge import HostPose
+from cosim.experiment.config import config_from_dict
+from cosim.experiment.scene import open_bridge, prepare
 
 
 def measure(agents: int, steps: int, repeats: int, lateral_resolution_m: float) -> dict:
@@ -34,11 +34,7 @@ def measure(agents: int, steps: int, repeats: int, lateral_resolution_m: float) 
         return HostPose(float(x), float(y), float(road.tangent_yaw(s_m)), speed)
 
     bare, bridged = [], []
-    with Bridge(
-        scene.net_path, road, step_s=cfg.step_s, seed=cfg.seed, agents=scene.agents,
-        profiles=scene.profiles, host=scene.host, horizon_s=3600,
-        lateral_resolution_m=lateral_resolution_m,
-    ) as bridge:  # fmt: skip
+    with open_bridge(scene, horizon_s=3600) as bridge:
         bridge.start(pose(s))
         for _ in range(60):  # let the traffic settle
             s += speed * cfg.step_s

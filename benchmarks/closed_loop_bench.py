@@ -14,11 +14,13 @@ import statistics
 import time
 from pathlib import Path
 
-from cosim.bridge import Bridge, HostPose
-from cosim.config import config_from_dict
-from cosim.experiment import initial_car, prepare, simulate
+from cosim.bridge import HostPose
+from cosim.experiment.config import config_from_dict
+from cosim.experiment.loop import simulate
+from cosim.experiment.scene import initial_car, open_bridge, prepare
+from cosim.paths import REPO_ROOT
 
-SHIPPED = Path(__file__).resolve().parent.parent / "models" / "compact.pt"
+SHIPPED = REPO_ROOT / "models" / "compact.pt"
 
 
 class NullRecorder:
@@ -28,10 +30,10 @@ class NullRecorder:
         self.steps = 0
         self.first_s = self.last_s = 0.0
 
-    def path(self, name: str) -> str:
-        return os.devnull
+    def path(self, name: str) -> Path:
+        return Path(os.devnull)
 
-    def record(self, snap, car, command) -> None:
+    def record(self, snap, truth, car, command) -> None:
         # The first record comes after SUMO has started and the perception is set up.
         self.last_s = time.perf_counter()
         if not self.steps:
@@ -70,10 +72,7 @@ def sumo_costs(agents: int, steps: int) -> dict:
         x, y = road.point(s_m, d)
         return HostPose(float(x), float(y), float(road.tangent_yaw(s_m)), v)
 
-    with Bridge(
-        scene.net_path, road, step_s=cfg.step_s, seed=cfg.seed, agents=scene.agents,
-        profiles=scene.profiles, host=scene.host, horizon_s=3600,
-    ) as bridge:  # fmt: skip
+    with open_bridge(scene, horizon_s=3600) as bridge:
         bridge.start(HostPose(car.x_m, car.y_m, car.yaw_rad, car.ground_speed_mps))
         poses = [pose(s + v * cfg.step_s * (k + 1)) for k in range(steps)]
         t0 = time.perf_counter()

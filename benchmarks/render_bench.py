@@ -22,12 +22,14 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from cosim.appearance import random_appearance
-from cosim.gallery import place
-from cosim.render import CameraConfig, render
-from cosim.road import Road
-from cosim.state import Snapshot
-from cosim.video import birdseye_view, composite_frame
+from cosim.camera.appearance import random_appearance
+from cosim.camera.model import CameraConfig
+from cosim.camera.video import birdseye_view, composite_frame
+from cosim.experiment.gallery import place
+from cosim.render import render
+from cosim.road.build import road_from_net
+from cosim.road.road import Road
+from cosim.sim.state import Snapshot
 
 SIZES = ((140, 105), (280, 210), (640, 480), (1280, 960))
 CAR_COUNTS = (0, 5, 20, 40)
@@ -59,18 +61,27 @@ def measure(fn, snaps: list, repeats: int) -> dict[str, float]:
         wall.append((time.perf_counter() - t0) / len(snaps))
         cpu.append((time.process_time() - c0) / len(snaps))
     w, c = statistics.median(wall), statistics.median(cpu)
-    return {"fps_median": 1.0 / w, "fps_cpu_median": 1.0 / c, "ms_median": w * 1e3,
-            "ms_cpu_median": c * 1e3}
+    return {
+        "fps_median": 1.0 / w,
+        "fps_cpu_median": 1.0 / c,
+        "ms_median": w * 1e3,
+        "ms_cpu_median": c * 1e3,
+    }
 
 
 def run(repeats: int, frames: int) -> dict:
-    from cosim.tracks import resolve_network
+    from cosim.road.net import resolve_network
 
     cv2.setNumThreads(1)
-    road = Road.from_net(resolve_network("test"))
-    results: dict = {"machine": {"cpu": platform.processor() or platform.machine(),
-                                 "cores_used": 1, "loadavg": os.getloadavg()[0],
-                                 "opencv": cv2.__version__}}
+    road = road_from_net(resolve_network("test"))
+    results: dict = {
+        "machine": {
+            "cpu": platform.processor() or platform.machine(),
+            "cores_used": 1,
+            "loadavg": os.getloadavg()[0],
+            "opencv": cv2.__version__,
+        }
+    }
     traffic = scenes(road, 20, frames)
 
     def cam_fn(camera: CameraConfig, appearance=None):
@@ -89,15 +100,20 @@ def run(repeats: int, frames: int) -> dict:
         "render_direct": measure(cam_fn(small), traffic, repeats),
         "render_280x210_then_resize": measure(
             lambda s: cv2.resize(render(s, road, full), (140, 105), interpolation=cv2.INTER_AREA),
-            traffic, repeats),
+            traffic,
+            repeats,
+        ),
     }
     looks = [random_appearance(k) for k in range(len(traffic))]
     pairs = list(zip(traffic, looks))
-    results["randomised_280x210"] = measure(lambda p: render(p[0], road, full, p[1]), pairs,
-                                            repeats)
+    results["randomised_280x210"] = measure(
+        lambda p: render(p[0], road, full, p[1]), pairs, repeats
+    )
     results["video_frame"] = measure(
         lambda s: composite_frame(render(s, road, full), birdseye_view(s, road), None, None),
-        traffic, max(3, repeats // 3))
+        traffic,
+        max(3, repeats // 3),
+    )
     return results
 
 
@@ -107,8 +123,10 @@ def report(r: dict) -> None:
     head = "fps (wall)  fps (CPU)  ms/frame (CPU)"
 
     def line(name: str, v: dict) -> None:
-        print(f"  {name:<30} {v['fps_median']:8.0f}   {v['fps_cpu_median']:8.0f}"
-              f"   {v['ms_cpu_median']:8.3f}")
+        print(
+            f"  {name:<30} {v['fps_median']:8.0f}   {v['fps_cpu_median']:8.0f}"
+            f"   {v['ms_cpu_median']:8.3f}"
+        )
 
     print(f"\nimage size, 20 cars in view     {head}")
     for size, v in r["pixels_20_cars"].items():

@@ -1,4 +1,4 @@
-"""cosim: direct-perception driving on SUMO (README.md; the layout in docs and cosim/*)."""
+"""cosim: direct-perception driving on SUMO (README.md; the layout: docs/architecture.md)."""
 
 from __future__ import annotations
 

@@ -17,8 +17,11 @@ from typing import IO, Any
 
 
 def atomic_write(
-    path: str | os.PathLike[str], write: Callable[[IO], Any], mode: str = "w",
-    *, uncache: bool = False,
+    path: str | os.PathLike[str],
+    write: Callable[[IO], Any],
+    mode: str = "w",
+    *,
+    uncache: bool = False,
 ) -> None:
     """Call write(f) on a temporary file beside `path`, then rename it to `path`.
 

@@ -24,10 +24,10 @@ from pathlib import Path
 
 import libsumo
 
-from cosim.damage import ContactTracker
-from cosim.road import Road
-from cosim.state import Snapshot, VehicleState, vehicle_state
-from cosim.traffic import AgentPlacement, vehicle_size, vtypes_xml
+from cosim.road.road import Road
+from cosim.sim.damage import ContactTracker
+from cosim.sim.state import Snapshot, VehicleState, vehicle_state
+from cosim.sim.traffic import AgentPlacement, vehicle_size, vtypes_xml
 
 HOST_ID = "host"
 # m, moveToXY's search radius for the lane to map the Host onto. SUMO's default of 100 m makes
@@ -256,7 +256,6 @@ class Bridge:
     def _snapshot(self, collisions: list[tuple[str, str]]) -> Snapshot:
         vehicle = libsumo.vehicle
         road = self.road
-        closed, loop_m = road.closed, road.length_m
         agents: list[VehicleState] = []
         host: VehicleState | None = None
         for vid in vehicle.getIDList():
@@ -273,14 +272,12 @@ class Bridge:
             fx, fy = vehicle.getPosition(vid)
             yaw = yaw_from_sumo_angle(vehicle.getAngle(vid))
             x, y = centre_from_front(fx, fy, yaw, length)
-            half = 0.5 * length
-            if ref is None:
+            if ref is None:  # a lane off the route: the getters would be wasted
                 s = d = math.nan
-            else:
-                s = ref.s0_m + (vehicle.getLanePosition(vid) - half) * ref.scale
-                if closed:
-                    s %= loop_m
-                d = ref.offset_m + vehicle.getLateralLanePosition(vid)
+            else:  # Road.sumo_to_sd; SUMO's lane position is the front bumper's
+                s, d = ref.to_sd(
+                    vehicle.getLanePosition(vid) - 0.5 * length, vehicle.getLateralLanePosition(vid)
+                )
             state = vehicle_state(
                 vid, x, y, yaw, vehicle.getSpeed(vid), length, width, edge, lane_index, s, d
             )

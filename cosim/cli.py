@@ -6,7 +6,6 @@ Bad input is one line on stderr and exit code 2, never a traceback; Ctrl-C is ex
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
@@ -16,17 +15,17 @@ EXIT_INTERRUPTED = 130
 
 def _user_errors() -> tuple[type[BaseException], ...]:
     """Exceptions that mean 'the input is wrong' (each carries a one-line message)."""
-    from cosim.configio import ConfigError
-    from cosim.routes import RouteError
-    from cosim.traffic import TrafficError
+    from cosim.config.io import ConfigError
+    from cosim.road.net import RouteError
+    from cosim.sim.traffic import TrafficError
 
     errors: list[type[BaseException]] = [ConfigError, RouteError, TrafficError, FileNotFoundError]
     return tuple(errors)
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from cosim.config import load_run_config
-    from cosim.experiment import run
+    from cosim.experiment.config import load_run_config
+    from cosim.experiment.loop import run
 
     cfg = load_run_config(args.config, args.set or [])
     out = Path(args.out) if args.out else Path("runs") / Path(args.config).stem
@@ -46,10 +45,10 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_nets_build(args: argparse.Namespace) -> int:
-    from cosim import tracks
-    from cosim.trackplot import plot_tracks
+    from cosim.nets.figure import plot_tracks
+    from cosim.nets.specs import build_all
 
-    paths = tracks.build_all(args.specs, args.out)
+    paths = build_all(args.specs, args.out)
     for p in paths:
         print(p)
     if not args.no_figure:
@@ -57,20 +56,58 @@ def cmd_nets_build(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_nets_external(args: argparse.Namespace) -> int:
+    from cosim.nets.external import build_all
+
+    for path in build_all(Path(args.out)):
+        print(path)
+    return 0
+
+
+def cmd_gallery(args: argparse.Namespace) -> int:
+    from cosim.experiment.gallery import write_gallery
+
+    for path in write_gallery(Path(args.out)):
+        print(f"{path}  {path.stat().st_size / 1024:.0f} KB")
+    return 0
+
+
 def cmd_config_show(args: argparse.Namespace) -> int:
     import yaml
 
-    from cosim.config import load_run_config, to_dict
+    from cosim.config.io import to_dict
+    from cosim.experiment.config import load_run_config
 
     cfg = load_run_config(args.config, args.set or [])
     print(yaml.safe_dump(to_dict(cfg), sort_keys=False), end="")
     return 0
 
 
-def cmd_config_reference(args: argparse.Namespace) -> int:
-    from cosim.config import reference
+def config_reference() -> str:
+    """docs/config.md: how configuration files work, then every key of the run, collection and
+    training configurations."""
+    from cosim.collect import CollectConfig, ScenarioConfig
+    from cosim.config.reference import reference_page
+    from cosim.experiment.config import RunConfig
+    from cosim.perception.training.config import TrainConfig
 
-    text = reference()
+    return reference_page(
+        [
+            (RunConfig, "Run configuration reference", ""),
+            (CollectConfig, "Collection configuration (`cosim collect`)", ""),
+            (ScenarioConfig, "One collection scenario (`scenarios.NAME`)", "scenarios.NAME."),
+            (
+                TrainConfig,
+                "Training configuration (`cosim train`; empty: the model's default recipe, "
+                "cosim/perception/training/config.py)",
+                "",
+            ),
+        ]
+    )
+
+
+def cmd_config_reference(args: argparse.Namespace) -> int:
+    text = config_reference()
     if args.out:
         Path(args.out).write_text(text)
     else:
@@ -79,8 +116,9 @@ def cmd_config_reference(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from cosim.configio import ConfigError
-    from cosim.sweep import load_sweep, run_sweep
+    from cosim.config.io import ConfigError
+    from cosim.sweeps.runner import run_sweep
+    from cosim.sweeps.spec import load_sweep
 
     if args.address and args.backend != "ray":
         raise ConfigError("--address: only with --backend ray")
@@ -128,13 +166,10 @@ def cmd_collect(args: argparse.Namespace) -> int:
 
 def _train_config(path: str, overrides: list[str]):
     """A training YAML: `data:` (the dataset folder) plus TrainConfig keys."""
-    from cosim.configio import ConfigError, build, load_yaml, parse_override, set_path
-    from cosim.perception.train import TrainConfig
+    from cosim.config.io import ConfigError, build, load_yaml, with_overrides
+    from cosim.perception.training.config import TrainConfig
 
-    data = load_yaml(path)
-    for text in overrides:
-        key, value = parse_override(text)
-        data = set_path(data, key, value)
+    data = with_overrides(load_yaml(path), overrides)
     dataset = data.pop("data", None)
     if not isinstance(dataset, str):
         raise ConfigError(f"{path}: data: expected the dataset folder (a path)")
@@ -142,7 +177,7 @@ def _train_config(path: str, overrides: list[str]):
 
 
 def cmd_train(args: argparse.Namespace) -> int:
-    from cosim.perception.train import train
+    from cosim.perception.training.train import train
 
     cfg, dataset = _train_config(args.config, args.set or [])
     print(train(cfg, args.data or dataset, args.out))
@@ -150,12 +185,13 @@ def cmd_train(args: argparse.Namespace) -> int:
 
 
 def cmd_eval(args: argparse.Namespace) -> int:
-    from cosim.perception.evaluate import evaluate
+    from cosim.perception.training.evaluate import evaluate
 
     result = evaluate(args.checkpoint, args.data, args.out)
     print(Path(args.out) / "smae.md")
-    paper = ("angle", "to_middle", "d1", "d2", "d3")  # a 14-indicator model has no toMiddle
-    print(", ".join(f"{k} {result[k]:.3f}" for k in paper if result.get(k) is not None))
+    from cosim.sensing.affordance import PAPER5_NAMES  # a 14-indicator model has no toMiddle
+
+    print(", ".join(f"{k} {result[k]:.3f}" for k in PAPER5_NAMES if result.get(k) is not None))
     return 0
 
 
@@ -175,6 +211,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="sumo_nets")
     p.add_argument("--no-figure", action="store_true", help="skip sumo_nets/tracks.png")
     p.set_defaults(func=cmd_nets_build)
+    p = nets.add_parser("external", help="rebuild sumo_nets/external/ (OSM-format highways)")
+    p.add_argument("--out", default="sumo_nets/external")
+    p.set_defaults(func=cmd_nets_external)
+
+    p = sub.add_parser("gallery", help="rebuild docs/gallery/ (example camera frames)")
+    p.add_argument("--out", default="docs/gallery")
+    p.set_defaults(func=cmd_gallery)
 
     conf = sub.add_parser("config", help="configuration").add_subparsers(dest="what", required=True)
     p = conf.add_parser("show", help="print the resolved configuration of an experiment")
@@ -186,7 +229,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_config_reference)
 
     p = sub.add_parser("sweep", help="run every point of a sweep file (resumable)")
-    p.add_argument("sweep", help="sweep YAML: base, set, grid (see cosim/sweep_spec.py)")
+    p.add_argument("sweep", help="sweep YAML: base, set, grid (see cosim/sweeps/spec.py)")
     p.add_argument("--out", help="sweep folder: runs/<point>/, results.csv (required to run)")
     p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE", help="add to `set`")
     p.add_argument("--workers", type=int, help="points at a time (default: the CPU count)")
@@ -220,7 +263,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_collect)
 
     p = sub.add_parser("train", help="train a perception CNN (resumes from RUN)")
-    p.add_argument("config", help="training YAML: data + cosim.perception.train.TrainConfig keys")
+    p.add_argument(
+        "config", help="training YAML: data + cosim.perception.training.train.TrainConfig keys"
+    )
     p.add_argument("--out", required=True, help="training run folder")
     p.add_argument("--data", help="dataset folder (overrides the config's data)")
     p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE")
@@ -248,6 +293,3 @@ def main(argv: list[str] | None = None) -> int:
 
 if __name__ == "__main__":
     sys.exit(main())
-
-
-__all__ = ["main", "json"]

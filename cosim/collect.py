@@ -2,7 +2,7 @@
 
 Each EPISODE is one run of the ground-truth driver (cosim.controller.autopilot) on one track in
 one scenario; every `frame_every` SUMO steps the Host's camera frame is rendered and labelled
-with the five paper indicators and DeepDriving's fourteen (cosim.affordance). Scenarios (the
+with the five paper indicators and DeepDriving's fourteen (cosim.sensing.affordance). Scenarios (the
 paper's Section IV):
   zigzag   the Host weaves across every lane of an empty track (Angle, toMiddle);
   follow   it follows closely a very slow, zigzagging car (short D);
@@ -18,7 +18,6 @@ resumes at the first unfinished episode; the manifest is written last.
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import math
 import time
@@ -29,16 +28,19 @@ from typing import Any
 import numpy as np
 from tqdm import tqdm
 
-from cosim import affordance
-from cosim.appearance import Appearance, random_appearance
 from cosim.atomic import write_json
-from cosim.config import RunConfig, config_from_dict
-from cosim.configio import build, load_yaml, param, to_dict
-from cosim.experiment import prepare, simulate
-from cosim.perception.dataset import DatasetWriter, shard_name
-from cosim.render import CameraConfig, render
-from cosim.road import Road
-from cosim.state import Snapshot, VehicleState
+from cosim.camera.appearance import Appearance, random_appearance
+from cosim.camera.model import CameraConfig
+from cosim.config.io import load_config, param, to_dict
+from cosim.experiment.config import RunConfig, config_from_dict
+from cosim.experiment.loop import simulate
+from cosim.experiment.scene import prepare
+from cosim.perception.training.store import DatasetWriter, shard_name
+from cosim.render import render
+from cosim.road.road import Road
+from cosim.sensing.affordance import GroundTruth, ground_truth
+from cosim.sensing.affordance import labels as labels_of
+from cosim.sim.state import Snapshot, VehicleState
 
 TRAINING_TRACKS = ("chicanes", "esses", "hairpins", "kidney", "oval", "right_angles", "sweepers")
 PROGRESS = "episodes.json"
@@ -107,13 +109,7 @@ class CollectConfig:
 
 
 def load_collect_config(path: str | Path | None, overrides=()) -> CollectConfig:
-    from cosim.configio import parse_override, set_path
-
-    data = load_yaml(path) if path else {}
-    for text in overrides:
-        key, value = parse_override(text)
-        data = set_path(data, key, value)
-    return build(CollectConfig, data)
+    return load_config(CollectConfig, path or None, overrides)
 
 
 @dataclass(frozen=True)
@@ -215,15 +211,14 @@ class FrameRecorder:
     def path(self, name: str) -> Path:
         return self.tmp / name
 
-    def record(self, snap, car, command) -> None:
+    def record(self, snap: Snapshot, truth: GroundTruth, car, command) -> None:
         self.steps += 1
         if snap.host is None or self.steps % self.cfg.frame_every:
             return
         if self.cfg.randomise and snap.t_s >= self.next_look_s:
             self.appearance = random_appearance(self.rng)
             self.next_look_s += self.cfg.appearance_period_s
-        # The Host's labels now: the run loop reads the same ground truth next (memoised).
-        labels = affordance.labels(*affordance.ground_truth(snap, self.road))
+        labels = labels_of(truth)
         self._pending.append((snap, self.appearance, labels))
         if len(self._pending) >= RENDER_BATCH:
             self.finish()
@@ -236,7 +231,7 @@ class FrameRecorder:
             self._frame(snap, self.episode.scenario, look, labels)
             for viewer in viewpoints(snap, self.road, self.views):
                 view = agent_view(snap, viewer)
-                view_labels = affordance.labels(*affordance.ground_truth(view, self.road))
+                view_labels = labels_of(ground_truth(view, self.road))
                 self._frame(view, agents_scenario, look, view_labels)
 
     def _frame(
@@ -308,15 +303,3 @@ def collect(cfg: CollectConfig, out: str | Path, *, progress: bool = True) -> Pa
     bar.close()
     writer.close()
     return out
-
-
-__all__ = [
-    "AGENT_VIEW_SUFFIX",
-    "CollectConfig",
-    "ScenarioConfig",
-    "agent_view",
-    "collect",
-    "dataclasses",
-    "episodes",
-    "viewpoints",
-]

@@ -21,7 +21,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from cosim.configio import ConfigError  # noqa: E402
+from cosim.config.io import ConfigError  # noqa: E402
 
 DEFAULT_X = "agents.count"
 DEFAULT_GROUPS = ("network", "controller.kind")
@@ -241,8 +241,8 @@ def _results_figure(rows, x: str, metrics, groups, over, spread: str):
 
 
 def plot_loss(p: Path, *, svg: bool = False) -> list[Path]:
-    """The training curves (the paper's Figs. 2–4): perception.train's own figure."""
-    from cosim.perception.train import plot_losses
+    """The training curves (the paper's Figs. 2–4), drawn as training draws them."""
+    from cosim.perception.training.log import plot_losses
 
     png = p.with_suffix(".png")
     plot_losses(p, png)
@@ -255,7 +255,7 @@ def plot_loss(p: Path, *, svg: bool = False) -> list[Path]:
 
 def plot_smae(p: Path, *, svg: bool = False) -> list[Path]:
     """An evaluation's sMAE per indicator beside the paper's Table 1 (one panel per unit)."""
-    from cosim.perception.evaluate import PAPER_TABLE1
+    from cosim.perception.training.evaluate import PAPER_TABLE1
 
     try:
         result = json.loads(p.read_text())

@@ -1,4 +1,4 @@
-# The paper's googlenet on its recipe (cosim/perception/train.py MODEL_DEFAULTS: SGD, batch 32, the
+# The paper's googlenet on its recipe (cosim/perception/training/config.py MODEL_DEFAULTS: SGD, batch 32, the
 # paper's iterations and two-step scheme), five indicators on 14 outputs, at the paper's
 # 210x280 input: a GPU job (several seconds per iteration on a CPU core), on frames collected
 # at the paper's 280x210:

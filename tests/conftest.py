@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from cosim.road import Road
+from cosim.road.build import road_from_centreline, road_from_net
+from cosim.road.road import Road
 
 
 @pytest.fixture(scope="session")
@@ -13,14 +14,14 @@ def ellipse_road() -> Road:
     """A 3-lane loop of varying curvature (an ellipse, 300 x 150 m semi-axes)."""
     t = np.linspace(0, 2 * math.pi, 2000, endpoint=False)
     xy = np.stack([300 * np.cos(t), 150 * np.sin(t)], axis=1)
-    return Road.from_centreline(xy, lane_widths_m=(4.0, 4.0, 4.0), closed=True)
+    return road_from_centreline(xy, lane_widths_m=(4.0, 4.0, 4.0), closed=True)
 
 
 @pytest.fixture(scope="session")
 def test_road() -> Road:
-    from cosim.tracks import resolve_network
+    from cosim.road.net import resolve_network
 
-    return Road.from_net(resolve_network("test"))
+    return road_from_net(resolve_network("test"))
 
 
 @pytest.fixture(scope="module")

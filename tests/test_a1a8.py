@@ -7,8 +7,6 @@ import math
 
 import pytest
 
-from cosim import vehicle
-from cosim.affordance import Indicators
 from cosim.controller import a1a8
 from cosim.controller.a1a8 import A1A8Params, A1A8State
 from cosim.controller.agentstate import (
@@ -21,7 +19,9 @@ from cosim.controller.agentstate import (
     needed_brake_distance,
     overlaps,
 )
-from cosim.sensors import Opponent
+from cosim.sensing.affordance import Indicators
+from cosim.sensing.opponents import Opponent
+from cosim.sim import vehicle
 
 P = A1A8Params()
 MIDDLE = A1A8Params(home_lane="middle")  # the paper's "offset goes to zero": the middle lane

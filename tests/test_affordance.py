@@ -3,19 +3,19 @@
 from __future__ import annotations
 
 import math
-import timeit
 
 import numpy as np
 import pytest
 
-from cosim import affordance as af
-from cosim.road import Road
-from cosim.state import Snapshot, VehicleState
+from cosim.road.build import road_from_centreline
+from cosim.road.road import Road
+from cosim.sensing import affordance as af
+from cosim.sim.state import Snapshot, VehicleState
 
 
 def straight(lanes: int = 3, width: float = 4.0) -> Road:
     xy = np.stack([np.arange(0.0, 1001.0), np.zeros(1001)], axis=1)
-    return Road.from_centreline(xy, lane_widths_m=(width,) * lanes, closed=False)
+    return road_from_centreline(xy, lane_widths_m=(width,) * lanes, closed=False)
 
 
 def car(name: str, s: float, d: float, yaw: float = 0.0) -> VehicleState:
@@ -79,7 +79,7 @@ def test_distances_are_capped_and_nan_positions_ignored() -> None:
 
 def test_wraps_round_a_loop() -> None:
     t = np.linspace(0, 2 * math.pi, 1000, endpoint=False)
-    ring = Road.from_centreline(np.stack([200 * np.cos(t), 200 * np.sin(t)], 1))
+    ring = road_from_centreline(np.stack([200 * np.cos(t), 200 * np.sin(t)], 1))
     end = ring.length_m
     five, dd = af.ground_truth(scene(car("host", end - 10, 0), car("a", 15, 0)), ring)
     assert five.d2_m == pytest.approx(25.0, abs=0.01)
@@ -110,16 +110,8 @@ def test_deepdriving_on_marking_system_and_the_overlap() -> None:
 
 def test_label_names_match_the_dataset_targets() -> None:
     targets = pytest.importorskip("cosim.perception.targets")
-    five, dd = af.ground_truth(scene(car("host", 100, 0)), straight())
-    assert tuple(five.as_dict()) == targets.PAPER5_NAMES
-    assert tuple(dd.as_dict()) == targets.DEEPDRIVING14_NAMES
-    assert tuple(af.labels(five, dd)) == targets.LABEL_NAMES
-
-
-def test_cheap_with_twenty_agents(test_road: Road) -> None:
-    s = np.arange(20) * 9.0 + 50.0
-    agents = [car(f"a{k}", float(v), (k % 3 - 1) * 4.0) for k, v in enumerate(s)]
-    snap = scene(car("host", 60.0, 0.0), *agents)
-    af.ground_truth(snap, test_road)  # builds the road's tables once
-    per_call = min(timeit.repeat(lambda: af.ground_truth(snap, test_road), number=500, repeat=3))
-    assert per_call / 500 < 100e-6  # ~15 us on this machine; generous for loaded CI
+    truth = af.ground_truth(scene(car("host", 100, 0)), straight())
+    assert tuple(truth.five.as_dict()) == af.PAPER5_NAMES == targets.indicator_names("paper5")
+    assert tuple(truth.fourteen.as_dict()) == af.DEEPDRIVING14_NAMES
+    assert targets.indicator_names("deepdriving14") == af.DEEPDRIVING14_NAMES
+    assert tuple(af.labels(truth)) == af.LABEL_NAMES

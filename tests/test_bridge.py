@@ -13,7 +13,7 @@ from cosim.bridge import (
     sumo_angle_from_yaw,
     yaw_from_sumo_angle,
 )
-from cosim.traffic import AgentPlacement, load_profiles
+from cosim.sim.traffic import AgentPlacement, load_profiles
 
 
 @pytest.mark.parametrize("yaw", [0.0, 0.3, math.pi / 2, -2.0, math.pi - 1e-6])
@@ -72,3 +72,40 @@ def test_no_contact_when_cars_are_0_3_m_apart(test_road) -> None:
     # Left-lane agent at d = +4 with width 1.8 spans d >= 3.1; Host spans d <= 2.8.
     found = _contacts_with_host_at(test_road, agent_s, 1.9, agent_s, 2)
     assert [c for c in found if "host" in (c.a, c.b)] == []
+
+
+@pytest.mark.slow
+def test_agents_road_coordinates_follow_the_lanes_where_lanes_are_added_and_dropped() -> None:
+    """The bridge's (s, d) of every Agent is the one conversion, Road.sumo_to_sd, and where the
+    carriageway tapers (external/highway_section: 2 -> 3 -> 2 lanes twice) it follows the lane
+    centres: d agrees with the projection of the car's centre onto the Road. Taking each lane's
+    mid-edge offset instead put d off by 0.39 m at the 95th percentile and 0.71 m at the 99th."""
+    import libsumo
+
+    from cosim.experiment.config import config_from_dict
+    from cosim.experiment.scene import open_bridge, prepare
+    from cosim.nets.external import main_line
+    from cosim.road.net import resolve_network
+
+    net = resolve_network("external/highway_section")
+    cfg = config_from_dict(
+        {"network": str(net), "route": list(main_line(net)), "agents": {"count": 30}, "seed": 1}
+    )
+    scene = prepare(cfg)
+    road = scene.road
+    errors, converted = [], 0
+    with open_bridge(scene, host=None) as bridge:
+        bridge.start(None)
+        for _ in range(1500):
+            for a in bridge.step(None).agents:
+                if math.isnan(a.s_m):
+                    continue
+                lane = libsumo.vehicle.getLaneID(a.id)
+                front = libsumo.vehicle.getLanePosition(a.id)
+                lateral = libsumo.vehicle.getLateralLanePosition(a.id)
+                assert (a.s_m, a.d_m) == road.sumo_to_sd(lane, front - a.length_m / 2, lateral)
+                converted += 1
+                errors.append(abs(a.d_m - road.project_one(a.x_m, a.y_m, a.s_m)[1]))
+    errors.sort()
+    assert converted > 10_000
+    assert errors[int(0.95 * len(errors))] < 0.2 and errors[int(0.99 * len(errors))] < 0.3

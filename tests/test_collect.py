@@ -8,7 +8,6 @@ import math
 import numpy as np
 import pytest
 
-from cosim import affordance
 from cosim.collect import (
     AGENT_VIEW_SUFFIX,
     FrameRecorder,
@@ -18,8 +17,9 @@ from cosim.collect import (
     load_collect_config,
     viewpoints,
 )
-from cosim.perception.targets import LABEL_NAMES
-from cosim.state import Snapshot, VehicleState
+from cosim.sensing import affordance
+from cosim.sensing.affordance import LABEL_NAMES
+from cosim.sim.state import Snapshot, VehicleState
 
 TINY = [
     "tracks=[oval]",
@@ -34,7 +34,8 @@ TINY = [
 
 @pytest.mark.slow
 def test_collected_frames_load_back_identically(tmp_path) -> None:
-    from cosim.perception.dataset import FrameDataset, read_labels, read_manifest
+    from cosim.perception.training.dataset import FrameDataset
+    from cosim.perception.training.store import read_labels, read_manifest
 
     cfg = load_collect_config(None, TINY)
     out = collect(cfg, tmp_path / "data", progress=False)
@@ -132,17 +133,17 @@ def test_agent_view_makes_the_agent_the_host_and_the_host_traffic(ellipse_road) 
 
 @pytest.mark.slow
 def test_agent_views_add_labelled_frames_and_leave_the_hosts_alone(tmp_path, monkeypatch) -> None:
-    from cosim.perception.dataset import read_labels, read_manifest
+    from cosim.perception.training.store import read_labels, read_manifest
 
     host_only = read_labels(collect(load_collect_config(None, _traffic(0)), tmp_path / "a",
                                     progress=False))  # fmt: skip
     seen: list[tuple[Snapshot, object]] = []  # every recorded step's Snapshot and Road
     record = FrameRecorder.record
 
-    def spy(self, snap, car, command) -> None:
+    def spy(self, snap, truth, car, command) -> None:
         if snap.host is not None and (self.steps + 1) % self.cfg.frame_every == 0:
             seen.append((snap, self.road))
-        record(self, snap, car, command)
+        record(self, snap, truth, car, command)
 
     monkeypatch.setattr(FrameRecorder, "record", spy)
     out = collect(load_collect_config(None, _traffic(1)), tmp_path / "b", progress=False)
@@ -160,15 +161,17 @@ def test_agent_views_add_labelled_frames_and_leave_the_hosts_alone(tmp_path, mon
         on_road = [a for a in snap.agents if math.isfinite(a.s_m)]
         viewer = min(on_road, key=lambda a: abs(road.ds_between(snap.host.s_m, a.s_m)))
         others = (snap.host, *(a for a in snap.agents if a is not viewer))
-        truth = affordance.labels(*affordance.ground_truth(
-            Snapshot(snap.t_s, snap.step, viewer, others, ()), road))  # fmt: skip
+        truth = affordance.labels(
+            affordance.ground_truth(Snapshot(snap.t_s, snap.step, viewer, others, ()), road)
+        )
         assert truth["to_middle"] == viewer.d_m
         assert {m: labels[m][2 * k + 1] for m in LABEL_NAMES} == truth
 
 
 @pytest.mark.slow
 def test_a_collection_with_agent_views_resumes_and_loads(tmp_path) -> None:
-    from cosim.perception.dataset import FrameDataset, read_manifest
+    from cosim.perception.training.dataset import FrameDataset
+    from cosim.perception.training.store import read_manifest
 
     cfg = load_collect_config(None, _traffic(2, runs=2))
     # The first episode's 45 frames filled 6 shards.

@@ -4,8 +4,9 @@ from pathlib import Path
 
 import pytest
 
-from cosim.config import RunConfig, config_from_dict, load_run_config, reference
-from cosim.configio import ConfigError, parse_override, set_path
+from cosim.cli import config_reference as reference
+from cosim.config.io import ConfigError, parse_override, set_path
+from cosim.experiment.config import RunConfig, config_from_dict, load_run_config
 
 
 def test_defaults_and_nested_overrides() -> None:

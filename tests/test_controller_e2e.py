@@ -7,12 +7,14 @@ import json
 import numpy as np
 import pytest
 
-from cosim.affordance import IndicatorNoise, ground_truth
-from cosim.config import load_run_config
-from cosim.experiment import run
-from cosim.perception.oracle import OracleEstimator, Perceived, RateLimited
-from cosim.road import Road
-from cosim.state import Snapshot, VehicleState
+from cosim.experiment.config import load_run_config
+from cosim.experiment.loop import run
+from cosim.perception.oracle import OracleEstimator
+from cosim.perception.seam import Perceived, RateLimited
+from cosim.road.build import road_from_centreline
+from cosim.road.road import Road
+from cosim.sensing.affordance import IndicatorNoise, ground_truth
+from cosim.sim.state import Snapshot, VehicleState
 
 
 def _snap(step: int, d: float = 0.0) -> Snapshot:
@@ -23,29 +25,31 @@ def _snap(step: int, d: float = 0.0) -> Snapshot:
 
 def _road() -> Road:
     xy = np.stack([np.arange(0.0, 1001.0), np.zeros(1001)], axis=1)
-    return Road.from_centreline(xy, closed=False)
+    return road_from_centreline(xy, closed=False)
 
 
 def test_rate_limited_estimates_at_15_hz_and_holds_in_between() -> None:
     calls = []
 
-    def estimate(snap: Snapshot) -> Perceived:
+    def estimate(snap: Snapshot, truth) -> Perceived:
         calls.append(snap.step)
-        five, fourteen = ground_truth(snap, _road())
-        return Perceived(five, fourteen, snap.t_s)
+        return Perceived(truth.five, truth.fourteen, snap.t_s)
 
     seam = RateLimited(estimate, 15.0)
-    seen = [seam.observe(_snap(k, d=0.01 * k)).five.to_middle_m for k in range(1, 31)]
+    road = _road()
+    snaps = [_snap(k, d=0.01 * k) for k in range(1, 31)]
+    seen = [seam.observe(s, ground_truth(s, road)).five.to_middle_m for s in snaps]
     assert calls == list(range(1, 31, 2))
     assert seen[0] == seen[1] and seen[1] != seen[2]
 
 
 def test_oracle_noise_is_deterministic_per_seed_and_step() -> None:
-    road, noise = _road(), IndicatorNoise(0.03, 0.3, 6.0, 3.0, 5.0)
-    a = OracleEstimator(road, noise, seed=1)(_snap(5))
-    b = OracleEstimator(road, noise, seed=1)(_snap(5))
-    c = OracleEstimator(road, noise, seed=2)(_snap(5))
-    exact = OracleEstimator(road)(_snap(5))
+    noise, snap = IndicatorNoise(0.03, 0.3, 6.0, 3.0, 5.0), _snap(5)
+    truth = ground_truth(snap, _road())
+    a = OracleEstimator(noise, seed=1)(snap, truth)
+    b = OracleEstimator(noise, seed=1)(snap, truth)
+    c = OracleEstimator(noise, seed=2)(snap, truth)
+    exact = OracleEstimator()(snap, truth)
     assert a == b and a.five != c.five and a.five != exact.five
     assert exact.five.d2_m == pytest.approx(30.0)
     assert 0.0 <= a.five.d2_m <= 75.0

@@ -2,14 +2,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from cosim.damage import (
+from cosim.sim.damage import (
     ContactTracker,
     candidate_pairs,
     contact_kind,
     damage_points,
     penetration,
 )
-from cosim.state import VehicleState
+from cosim.sim.state import VehicleState
 
 
 def box(x, y, yaw=0.0, length=4.5, width=1.8):

@@ -7,9 +7,9 @@ import math
 
 import pytest
 
-from cosim.affordance import DeepDrivingIndicators
 from cosim.controller import deepdriving as dd
 from cosim.controller.deepdriving import DeepDrivingParams, DeepDrivingState
+from cosim.sensing.affordance import DeepDrivingIndicators
 
 P = DeepDrivingParams()
 V = 20.0  # the Host's cap here equals DeepDriving's own 20 m/s, so no scaling

@@ -1,4 +1,4 @@
-"""Networks made elsewhere (cosim.external_nets): OSM-format highways converted by netconvert."""
+"""Networks made elsewhere (cosim.nets.external): OSM-format highways converted by netconvert."""
 
 from __future__ import annotations
 
@@ -11,10 +11,12 @@ import numpy as np
 import pytest
 import sumolib
 
-from cosim import external_nets
-from cosim.config import load_run_config
-from cosim.road import Road
-from cosim.routes import RouteError, load_net, validate_route
+from cosim.experiment.config import load_run_config
+from cosim.nets import external as external_nets
+from cosim.nets import osm
+from cosim.road.build import road_from_net
+from cosim.road.net import RouteError, load_net, validate_route
+from cosim.road.road import Road
 
 SHIPPED = external_nets.OUT_DIR
 EXPERIMENTS = Path(__file__).resolve().parent.parent / "experiments"
@@ -34,7 +36,7 @@ def layout(net_path: Path) -> dict[str, tuple[str, int, tuple[float, ...]]]:
 def road(name: str) -> Road:
     path = SHIPPED / f"{name}.net.xml"
     route = () if name == "highway_loop" else external_nets.main_line(path)
-    return Road.from_net(path, route)
+    return road_from_net(path, route)
 
 
 @pytest.mark.parametrize("name", external_nets.NAMES)
@@ -78,7 +80,7 @@ def test_geometry_is_a_plausible_highway(name: str) -> None:
     xy = {nid: key for key, nid in doc.nodes.items()}  # cm
     for _, ids, tags in doc.ways:
         pts = [(xy[n][0] / 100, xy[n][1] / 100) for n in ids]
-        radius = external_nets.min_radius_m(pts)
+        radius = osm.min_radius_m(pts)
         if tags["highway"] == "motorway":
             assert radius >= 300
         elif tags["highway"] == "motorway_link":
@@ -104,7 +106,7 @@ def test_section_main_line_is_an_open_route() -> None:
     assert not section.closed and 2300 < section.length_m < 2800
     assert set(section.lane_count.tolist()) == {2, 3}
     with pytest.raises(RouteError, match="no closed loop"):
-        Road.from_net(path)
+        road_from_net(path)
     cfg = load_run_config(EXPERIMENTS / "highway_section.yaml")
     assert cfg.route == route and Path(cfg.network) == path.relative_to(SHIPPED.parent.parent)
 

@@ -62,3 +62,22 @@ def test_bad_files_give_one_line_value_errors(tmp_path: Path) -> None:
         load_checkpoint(wrong)
     with pytest.raises(ValueError, match="meta lacks"):
         save_checkpoint(tmp_path / "x.pt", model, {"model": "compact"})
+
+
+def test_a_checkpoint_without_a_valid_camera_cannot_drive(tmp_path: Path) -> None:
+    """The CNN sees only the view it was trained on: no fallback to the default camera."""
+    from cosim.config.io import ConfigError
+    from cosim.perception.cnn import check_compatible
+
+    model = build_model("compact", input_size=(30, 40), widths=(8, 8, 8))
+    camera = {"width_px": 40, "height_px": 30}
+    good = save_checkpoint(tmp_path / "good.pt", model, {**META, "manifest": {"camera": camera}})
+    assert check_compatible(good, "paper5")["indicator_set"] == "paper5"
+    with pytest.raises(ConfigError, match="reads deepdriving14"):
+        check_compatible(good, "deepdriving14")
+    bad = {"none.pt": {"count": 3}, "invalid.pt": {"camera": {"width_px": 2, "height_px": 30}}}
+    for name, manifest in bad.items():
+        path = save_checkpoint(tmp_path / name, model, {**META, "manifest": manifest})
+        with pytest.raises(ConfigError, match="camera") as info:
+            check_compatible(path, "paper5")
+        assert str(path) in str(info.value) and "\n" not in str(info.value)

@@ -6,15 +6,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cosim.perception.dataset import (
-    DatasetWriter,
-    FrameDataset,
-    channel_stats,
-    read_labels,
-    read_manifest,
-    split_indices,
-)
-from cosim.perception.targets import LABEL_NAMES, encode
+from cosim.perception.targets import encode
+from cosim.perception.training.dataset import FrameDataset, channel_stats, split_indices
+from cosim.perception.training.store import DatasetWriter, read_labels, read_manifest
+from cosim.sensing.affordance import LABEL_NAMES
 
 
 def _frames_and_labels(n: int, h: int = 6, w: int = 8, seed: int = 0):
@@ -27,9 +22,15 @@ def _frames_and_labels(n: int, h: int = 6, w: int = 8, seed: int = 0):
 
 
 def _write(root: Path, frames, labels, shard_size: int = 5) -> Path:
-    with DatasetWriter(root, height=frames.shape[1], width=frames.shape[2],
-                       shard_size=shard_size, camera={"fov_deg": 60.0}, seed=7,
-                       settings={"driver": "zigzag"}) as writer:
+    with DatasetWriter(
+        root,
+        height=frames.shape[1],
+        width=frames.shape[2],
+        shard_size=shard_size,
+        camera={"fov_deg": 60.0},
+        seed=7,
+        settings={"driver": "zigzag"},
+    ) as writer:
         for i, (f, lab) in enumerate(zip(frames, labels, strict=True)):
             writer.append(f, lab, track=f"t{i % 2}", scenario="empty", t_s=i / 30)
     return root

@@ -3,14 +3,8 @@ from __future__ import annotations
 import pytest
 import torch
 
-from cosim.perception.models import (
-    INPUT_SIZES,
-    MODELS,
-    build_model,
-    fold_input_normalisation,
-    fuse_for_inference,
-    last_fc_layers,
-)
+from cosim.perception.models import INPUT_SIZES, MODELS, build_model, last_fc_layers
+from cosim.perception.predictor import fold_input_normalisation, fuse_for_inference
 from cosim.perception.targets import masked_weighted_mae
 
 pytestmark = pytest.mark.usefixtures("one_torch_thread")
@@ -95,7 +89,7 @@ def test_compact_fused_inference_matches() -> None:
 def test_the_predictors_frozen_and_fused_graph_matches_the_model(name: str) -> None:
     """What the closed loop runs (traced, frozen, oneDNN-fused after the warm-up runs) gives the
     eager model's outputs, for every architecture (GoogLeNet's concatenations included)."""
-    from cosim.perception.evaluate import _WARM_UP_RUNS, _frozen
+    from cosim.perception.predictor import _WARM_UP_RUNS, _frozen
 
     torch.manual_seed(0)
     model = build_model(name).eval()

@@ -5,6 +5,7 @@ import pytest
 import torch
 
 from cosim.perception import targets as T
+from cosim.sensing import affordance as af
 
 
 def _in_range_labels(n: int, seed: int = 0) -> dict[str, np.ndarray]:
@@ -19,7 +20,7 @@ def _in_range_labels(n: int, seed: int = 0) -> dict[str, np.ndarray]:
 
 
 def test_slot_layout_and_maps() -> None:
-    assert T.indicator_names("deepdriving14") == T.DEEPDRIVING14_NAMES
+    assert T.indicator_names("deepdriving14") == af.DEEPDRIVING14_NAMES
     assert [s.index for s in T.slots("deepdriving14")] == list(range(14))
     assert {s.name: s.index for s in T.slots("paper5")} == {
         "angle": 0,
@@ -49,7 +50,7 @@ def test_slot_layout_and_maps() -> None:
     dd = T.encode(
         {
             "to_marking_l": [-7.0, -2.5],
-            **{n: [0.0, 0.0] for n in T.LABEL_NAMES if n != "to_marking_l"},
+            **{n: [0.0, 0.0] for n in af.LABEL_NAMES if n != "to_marking_l"},
         },
         "deepdriving14",
     )
@@ -98,7 +99,7 @@ def test_encode_errors() -> None:
     with pytest.raises(ValueError, match="to_middle"):
         T.encode({"angle": [0.0], "d1": [1.0], "d2": [1.0], "d3": [1.0]}, "paper5")
     with pytest.raises(ValueError, match="non-finite"):
-        T.encode({n: [np.nan] for n in T.PAPER5_NAMES}, "paper5")
+        T.encode({n: [np.nan] for n in af.PAPER5_NAMES}, "paper5")
     with pytest.raises(ValueError, match="unknown indicator set"):
         T.loss_mask("paper4")
 

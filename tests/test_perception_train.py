@@ -10,13 +10,16 @@ import numpy as np
 import pytest
 import torch
 
-import cosim.perception.train as train_module
+import cosim.perception.training.train as train_module
 from cosim.perception.checkpoint import load_checkpoint, read_checkpoint, save_checkpoint
-from cosim.perception.dataset import DatasetWriter
-from cosim.perception.evaluate import Predictor, evaluate
 from cosim.perception.models import build_model
-from cosim.perception.targets import LABEL_NAMES, PAPER5_NAMES, decode
-from cosim.perception.train import TrainConfig, phase_and_lr, train
+from cosim.perception.predictor import Predictor
+from cosim.perception.targets import decode
+from cosim.perception.training.config import TrainConfig, phase_and_lr
+from cosim.perception.training.evaluate import evaluate
+from cosim.perception.training.store import DatasetWriter
+from cosim.perception.training.train import train
+from cosim.sensing.affordance import LABEL_NAMES, PAPER5_NAMES
 
 pytestmark = pytest.mark.usefixtures("one_torch_thread")
 

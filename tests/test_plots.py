@@ -30,8 +30,22 @@ def _results(folder: Path) -> Path:
                 for kind in ("a1a8", "deepdriving"):
                     for seed in (0, 1):
                         hits = 0 if kind == "a1a8" else n // 10 + seed
-                        row = [n, net, kind, seed, "ok", 2 * hits, hits, 40.0 * hits,
-                               60.0 * hits, 1.0, 60.0 - n / 10, 30.0, f"p{n}{net}{kind}{seed}", ""]
+                        row = [
+                            n,
+                            net,
+                            kind,
+                            seed,
+                            "ok",
+                            2 * hits,
+                            hits,
+                            40.0 * hits,
+                            60.0 * hits,
+                            1.0,
+                            60.0 - n / 10,
+                            30.0,
+                            f"p{n}{net}{kind}{seed}",
+                            "",
+                        ]
                         if (n, net, kind, seed) == (20, "test", "a1a8", 1):
                             row[4:12] = ["failed", *[""] * 7]
                         if (n, net, kind, seed) == (20, "test", "deepdriving", 1):

@@ -9,11 +9,13 @@ import cv2
 import numpy as np
 import pytest
 
-from cosim.appearance import Appearance, random_appearance
-from cosim.render import CameraConfig, camera_model, render
-from cosim.road import Road
-from cosim.state import Snapshot, VehicleState
-from cosim.video import VideoWriter, birdseye_view, composite_frame
+from cosim.camera.appearance import Appearance, random_appearance
+from cosim.camera.model import CameraConfig, camera_model
+from cosim.camera.video import VideoWriter, birdseye_view, composite_frame
+from cosim.render import render
+from cosim.road.build import road_from_centreline
+from cosim.road.road import Road
+from cosim.sim.state import Snapshot, VehicleState
 
 MAGENTA = (255, 0, 255)  # BGR; nothing else in the default look is magenta
 CYAN = (255, 255, 0)
@@ -22,8 +24,9 @@ LOOK = Appearance(vehicle_colours=(("target", MAGENTA), ("blocker", CYAN)))
 
 def straight_road(lanes: tuple[float, ...] = (4.0, 4.0, 4.0), length_m: float = 400.0) -> Road:
     x = np.arange(-50.0, length_m, 1.0)
-    return Road.from_centreline(np.stack([x, np.zeros_like(x)], 1), lane_widths_m=lanes,
-                                closed=False)
+    return road_from_centreline(
+        np.stack([x, np.zeros_like(x)], 1), lane_widths_m=lanes, closed=False
+    )
 
 
 def left_bend_road(bend_after_m: float = 30.0, radius_m: float = 100.0) -> Road:
@@ -32,7 +35,7 @@ def left_bend_road(bend_after_m: float = 30.0, radius_m: float = 100.0) -> Road:
     straight = np.stack([x, np.zeros_like(x)], 1)
     phi = np.arange(1, 250) / radius_m
     arc = np.stack([bend_after_m + radius_m * np.sin(phi), radius_m * (1 - np.cos(phi))], 1)
-    return Road.from_centreline(np.vstack([straight, arc]), closed=False)
+    return road_from_centreline(np.vstack([straight, arc]), closed=False)
 
 
 def car(road: Road, vid: str, s_m: float, d_m: float = 0.0, yaw_offset_rad: float = 0.0):
@@ -115,10 +118,12 @@ def test_randomised_images_stay_plausible(road: Road) -> None:
 def test_near_car_is_larger_and_lower(road: Road) -> None:
     host = car(road, "host", 50.0)
     cam = CameraConfig()
-    near = bbox(colour_mask(render(scene(road, host, car(road, "target", 70.0)), road, cam,
-                                   LOOK), MAGENTA))
-    far = bbox(colour_mask(render(scene(road, host, car(road, "target", 100.0)), road, cam,
-                                  LOOK), MAGENTA))
+    near = bbox(
+        colour_mask(render(scene(road, host, car(road, "target", 70.0)), road, cam, LOOK), MAGENTA)
+    )
+    far = bbox(
+        colour_mask(render(scene(road, host, car(road, "target", 100.0)), road, cam, LOOK), MAGENTA)
+    )
     near_w, near_h = near[3] - near[2], near[1] - near[0]
     far_w, far_h = far[3] - far[2], far[1] - far[0]
     assert near_w > 2 * far_w and near_h > 2 * far_h
@@ -173,8 +178,10 @@ def test_near_car_occludes_far_car(road: Road) -> None:
     assert np.array_equal(blocked_img, img2)
 
 
-@pytest.mark.parametrize(("ahead_m", "d_m", "yaw_rad"), [(12.0, 0.0, 0.0), (25.0, 3.5, 0.4),
-                                                       (8.0, -4.0, -0.9), (60.0, 4.0, 2.0)])
+@pytest.mark.parametrize(
+    ("ahead_m", "d_m", "yaw_rad"),
+    [(12.0, 0.0, 0.0), (25.0, 3.5, 0.4), (8.0, -4.0, -0.9), (60.0, 4.0, 2.0)],
+)
 def test_car_covers_the_projection_of_its_box(
     road: Road, ahead_m: float, d_m: float, yaw_rad: float
 ) -> None:
@@ -205,8 +212,12 @@ def test_behind_and_out_of_view_cars_are_not_drawn(road: Road) -> None:
     host = car(road, "host", 100.0)
     cam = CameraConfig()
     empty = render(scene(road, host), road, cam)
-    hidden = (car(road, "b1", 90.0), car(road, "b2", 97.0, -4.0), car(road, "far", 399.0),
-              car(road, "side", 101.0, 4.0))
+    hidden = (
+        car(road, "b1", 90.0),
+        car(road, "b2", 97.0, -4.0),
+        car(road, "far", 399.0),
+        car(road, "side", 101.0, 4.0),
+    )
     assert np.array_equal(render(scene(road, host, *hidden), road, cam), empty)
 
 
@@ -244,8 +255,13 @@ def ramp_road() -> Road:
     widths[two, 2] = np.nan
     left = road.left_border_m.copy()
     left[two] -= 4.0
-    return dataclasses.replace(road, lane_offsets_m=offsets, lane_widths_m=widths,
-                               lane_count=np.where(two, 2, 3), left_border_m=left)
+    return dataclasses.replace(
+        road,
+        lane_offsets_m=offsets,
+        lane_widths_m=widths,
+        lane_count=np.where(two, 2, 3),
+        left_border_m=left,
+    )
 
 
 def test_lane_gain_renders_from_lane_geometry() -> None:
@@ -255,8 +271,10 @@ def test_lane_gain_renders_from_lane_geometry() -> None:
     # Host in the right lane: the carriageway reaches 6 m to its left before, 10 m after.
     before = render(scene(road, car(road, "host", 60.0, -4.0)), road, cam)
     after = render(scene(road, car(road, "host", 160.0, -4.0)), road, cam)
-    asphalt = [np.count_nonzero(np.all(np.abs(im[row].astype(int) - 92) < 12, axis=-1))
-               for im in (before, after)]
+    asphalt = [
+        np.count_nonzero(np.all(np.abs(im[row].astype(int) - 92) < 12, axis=-1))
+        for im in (before, after)
+    ]
     assert asphalt[1] > asphalt[0] + 20
     # No dashes between lanes 2 and 3 before the gain: at most the two edge lines and one
     # dashed line are crossed by a row there, and the bird's-eye view draws both layouts.
@@ -275,8 +293,14 @@ def test_host_turned_sideways_still_renders(road: Road) -> None:
 def test_shipped_track_and_jittered_camera(test_road: Road) -> None:
     s = 300.0
     snap = scene(test_road, car(test_road, "host", s), car(test_road, "a", s + 30, 4.0))
-    app = dataclasses.replace(Appearance(), roll_jitter_deg=2.0, pitch_jitter_deg=-1.0,
-                              blur_sigma_px=0.8, noise_sigma=4.0, gain=1.1)
+    app = dataclasses.replace(
+        Appearance(),
+        roll_jitter_deg=2.0,
+        pitch_jitter_deg=-1.0,
+        blur_sigma_px=0.8,
+        noise_sigma=4.0,
+        gain=1.1,
+    )
     img = render(snap, test_road, CameraConfig(), app)
     assert img.shape == (210, 280, 3)
     assert np.array_equal(img, render(snap, test_road, CameraConfig(), app))
@@ -301,8 +325,11 @@ def test_video_writer_roundtrip(tmp_path, road: Road) -> None:
     with VideoWriter(tmp_path / "run", fps=15.0) as writer:
         for k in range(frames):
             snap = scene(road, car(road, "host", 50.0 + k))
-            writer.write(composite_frame(render(snap, road, CameraConfig()),
-                                         birdseye_view(snap, road), None, None))
+            writer.write(
+                composite_frame(
+                    render(snap, road, CameraConfig()), birdseye_view(snap, road), None, None
+                )
+            )
     assert writer.path == tmp_path / "run" / "camera.mp4" and writer.frames == frames
     cap = cv2.VideoCapture(str(writer.path))
     count = 0

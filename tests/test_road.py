@@ -5,8 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from cosim.road import Road
-from cosim.routes import RouteError, load_net, validate_route
+from cosim.road.build import road_from_net
+from cosim.road.net import RouteError, load_net, validate_route
+from cosim.road.road import Road
 
 
 def test_projection_round_trips_on_a_curved_loop(ellipse_road: Road) -> None:
@@ -50,7 +51,7 @@ def test_test_track_from_its_net(test_road: Road) -> None:
 
 
 def test_route_validation_names_the_broken_pair() -> None:
-    from cosim.tracks import resolve_network
+    from cosim.road.net import resolve_network
 
     net = load_net(resolve_network("test"))
     edges = [e.getID() for e in net.getEdges(withInternal=False)]
@@ -61,9 +62,9 @@ def test_route_validation_names_the_broken_pair() -> None:
 
 
 def test_open_route_is_not_closed(test_road: Road) -> None:
-    from cosim.tracks import resolve_network
+    from cosim.road.net import resolve_network
 
-    open_road = Road.from_net(resolve_network("test"), test_road.edges[:3])
+    open_road = road_from_net(resolve_network("test"), test_road.edges[:3])
     assert not open_road.closed
     assert open_road.length_m < test_road.length_m
     assert float(open_road.wrap(-5.0)) == 0.0
@@ -74,16 +75,16 @@ def test_a_network_is_built_once_per_file_version(tmp_path) -> None:
     import os
     import shutil
 
-    from cosim.tracks import resolve_network
+    from cosim.road.net import resolve_network
 
     net = tmp_path / "copy.net.xml"
     shutil.copy(resolve_network("test"), net)
-    first = Road.from_net(net)
-    assert Road.from_net(net) is first  # episodes on one network share its Road
+    first = road_from_net(net)
+    assert road_from_net(net) is first  # episodes on one network share its Road
     with pytest.raises(ValueError):  # shared, so read-only
         first.xy[0, 0] = 0.0
     stat = net.stat()
     os.utime(net, ns=(stat.st_atime_ns, stat.st_mtime_ns + 1_000_000_000))
-    rebuilt = Road.from_net(net)
+    rebuilt = road_from_net(net)
     assert rebuilt is not first  # an edited file is read again
     assert np.array_equal(rebuilt.xy, first.xy)

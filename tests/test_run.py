@@ -10,8 +10,8 @@ import sys
 
 import pytest
 
-from cosim.config import config_from_dict
-from cosim.experiment import run
+from cosim.experiment.config import config_from_dict
+from cosim.experiment.loop import run
 
 QUICK = ["laps=0.15", "agents.count=10", "controller.kind=autopilot"]
 

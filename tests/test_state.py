@@ -4,7 +4,7 @@ import dataclasses
 
 import pytest
 
-from cosim.state import VehicleState, vehicle_state
+from cosim.sim.state import VehicleState, vehicle_state
 
 VALUES = ("agent3", 10.0, -2.5, 0.25, 21.0, 4.6, 1.8, "e1", 2, 355.0, -4.0)
 

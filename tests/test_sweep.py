@@ -13,8 +13,8 @@ from pathlib import Path
 import pytest
 
 from cosim.cli import main
-from cosim.sweep_backends import local_results
-from cosim.sweep_spec import NAME_MAX, load_sweep, point_name
+from cosim.sweeps.backends import local_results
+from cosim.sweeps.spec import NAME_MAX, load_sweep, point_name
 
 LAPS = 0.025  # about 95 m of the test track: a second or two per point
 BASE = f"""\

@@ -8,8 +8,8 @@ from itertools import pairwise
 import numpy as np
 import pytest
 
-from cosim.state import HostCommand
-from cosim.vehicle import (
+from cosim.sim.state import HostCommand
+from cosim.sim.vehicle import (
     CarParams,
     CarState,
     gear_for_speed,
@@ -66,7 +66,7 @@ def test_full_throttle_first_gear_from_rest_spins_driven_wheels():
 @pytest.mark.parametrize("steer", [0.5, -0.5, 0.25])
 def test_low_speed_circle_matches_kinematic_bicycle(steer):
     states = _hold_speed(initial_state(P, 0.0, 0.0, 0.0, 3.0), 3.0, steer, 30.0)
-    xy = np.array([(s.x_m, s.y_m) for s in states[round(10.0 / DT):]])
+    xy = np.array([(s.x_m, s.y_m) for s in states[round(10.0 / DT) :]])
     r_kin = P.wheelbase_m / math.tan(abs(steer) * P.steer_lock_rad)
     assert _fit_circle_radius(xy) == pytest.approx(r_kin, rel=0.05)
 
@@ -75,7 +75,7 @@ def test_very_low_speed_is_kinematic_for_the_centre():
     # Below kinematic_below_mps the rear axle tracks radius R; the centre (L/2 ahead of it with
     # equal overhangs) runs on sqrt(R^2 + (L/2)^2).
     states = _hold_speed(initial_state(P, 0.0, 0.0, 0.0, 0.8), 0.8, 1.0, 60.0)
-    xy = np.array([(s.x_m, s.y_m) for s in states[round(10.0 / DT):]])
+    xy = np.array([(s.x_m, s.y_m) for s in states[round(10.0 / DT) :]])
     r_rear = P.wheelbase_m / math.tan(P.steer_lock_rad)
     r_centre = math.hypot(r_rear, 0.5 * P.wheelbase_m)
     assert _fit_circle_radius(xy) == pytest.approx(r_centre, rel=0.01)

@@ -1,9 +1,10 @@
 """The paper's controller: Algorithms A1-A7 (Lee et al., Appendix) on perceived indicators.
 
-Inputs, and nothing else: the perceived Indicators (Angle, toMiddle, D1-D3; cosim.affordance),
-the opponents sensor (cosim.sensors; A8 in cosim.controller.agentstate), the Host's own
-telemetry (longitudinal speed, rpm, gear, driven and mean wheel speeds, yaw) and the network's
-lane layout at the Host's position (lane_width / road_width of the paper are read from it).
+Inputs, and nothing else: the perceived Indicators (Angle, toMiddle, D1-D3;
+cosim.sensing.affordance), the opponents sensor (cosim.sensing.opponents; A8 in
+cosim.controller.agentstate), the Host's own telemetry (longitudinal speed, rpm, gear, driven
+and mean wheel speeds, yaw) and the map's lane layout at the Host's position (Observation.lanes:
+lane_width / road_width of the paper are read from it).
 Each procedure is a pure function named after the paper's; `decide` chains them once a step.
 
 Readings of the paper, and what SUMO made us add (each addition names its parameter):
@@ -63,26 +64,25 @@ Agents, seeds 0-9; 40 Agents with 1.25 x Table 1 noise, seeds 0-4); they differ 
 
 from __future__ import annotations
 
-import functools
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import Literal
 
-from cosim.affordance import Indicators, wrap_angle
 from cosim.controller.agentstate import (
     AgentAssessment,
     AgentParams,
-    LaneLayout,
     assess,
     host_path,
     lane_is_free,
     overlaps,
     slower_ahead_within,
 )
-from cosim.controller.base import Observation
-from cosim.sensors import Opponent
-from cosim.state import HostCommand
-from cosim.vehicle import CarParams, CarState, rpm_for_speed
+from cosim.controller.base import LaneLayout, Observation
+from cosim.sensing.affordance import Indicators
+from cosim.sensing.opponents import Opponent
+from cosim.sim.state import HostCommand
+from cosim.sim.vehicle import CarParams, CarState, rpm_for_speed
+from cosim.units import wrap_angle
 
 
 @dataclass(frozen=True)
@@ -119,21 +119,8 @@ class A1A8Params:
     abs_speed_mps: float = 3.0  # m/s, the paper's ABSspeed
     abs_slip_mps: float = 2.0  # m/s, the paper's ABSslip
     abs_range_mps: float = 5.0  # m/s, the paper's ABSrange
-    # A8 AGENTSTATE (cosim.controller.agentstate.AgentParams)
-    range_m: float = 60.0  # m, the paper's sensor range
-    side_ds_m: float = 4.5  # m, the paper's |D_exact| < 4.5: alongside
-    brake_decel_mps2: float = 6.0  # m/s^2 assumed at brake 1 in the needed brake distance
-    reaction_s: float = 0.2  # s of reaction in the needed brake distance
-    brake_margin_m: float = 1.5  # m bumper gap left once the speeds match
-    lateral_margin_m: float = 0.4  # m each side of the Host's path: "same lane"
-    slower_margin_mps: float = 1.0  # m/s under the speed cap that make an Agent "slower"
-
-    @functools.cached_property
-    def a8(self) -> AgentParams:
-        return AgentParams(
-            self.range_m, self.side_ds_m, self.brake_decel_mps2, self.reaction_s,
-            self.brake_margin_m, self.lateral_margin_m, self.slower_margin_mps,
-        )  # fmt: skip
+    # A8 AGENTSTATE: its own parameters (cosim.controller.agentstate)
+    a8: AgentParams = field(default_factory=AgentParams)
 
 
 @dataclass(frozen=True)
@@ -267,7 +254,7 @@ def following_speed(
     lo, hi = path[0] - p.follow_margin_m, path[1] + p.follow_margin_m
     v = math.inf
     for o in readings:
-        if o.ds_m > p.side_ds_m and overlaps(o, lo, hi):
+        if o.ds_m > p.a8.side_ds_m and overlaps(o, lo, hi):
             v = min(v, _matching_speed(o, host_length_m, p))
     return v
 
@@ -374,10 +361,8 @@ class A1A8:
     def decide(self, obs: Observation, st: A1A8State) -> tuple[HostCommand, A1A8State]:
         if obs.indicators is None:
             raise ValueError("A1-A8 needs perceived indicators (obs.indicators)")
-        # Lane layout of the network at the Host's position: the paper's lane/road width.
-        layout = LaneLayout.at(obs.road, obs.snapshot.host.s_m)
         return decide(
-            obs.indicators, obs.opponents, obs.car, obs.car_params, layout,
+            obs.indicators, obs.opponents, obs.car, obs.car_params, obs.lanes,
             obs.max_speed_mps, obs.t_s, st, self.p,
         )  # fmt: skip
 

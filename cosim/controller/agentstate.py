@@ -1,6 +1,6 @@
-"""AGENTSTATE (the paper's Algorithm A8) and the lane geometry the A1-A8 controller may know.
+"""AGENTSTATE (the paper's Algorithm A8) and the lane checks A2 adds on the opponents sensor.
 
-Inputs are only what the paper allows the Host: the opponents sensor (cosim.sensors, exact
+Inputs are only what the paper allows the Host: the opponents sensor (cosim.sensing.opponents, exact
 along-road distance D_exact = ds_m, lateral distance, speed, yaw, the Agent's toMiddle), the
 Host's own speed and the lane layout of the network at the Host's position (lane centres and
 widths in the carriageway frame, which is the frame of toMiddle).
@@ -23,66 +23,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from cosim.road import Road
-from cosim.sensors import Opponent
-
-
-@dataclass(frozen=True)
-class LaneLayout:
-    """Lanes across the carriageway at the Host's position (rightmost first, d + left)."""
-
-    offsets_m: tuple[float, ...]  # lane centres, carriageway frame (the frame of toMiddle)
-    widths_m: tuple[float, ...]
-
-    @staticmethod
-    def at(road: Road, s_m: float) -> LaneLayout:
-        offsets, widths = road.lanes_at(s_m)
-        return LaneLayout(tuple(offsets.tolist()), tuple(widths.tolist()))
-
-    @staticmethod
-    def uniform(count: int, width_m: float) -> LaneLayout:
-        """`count` lanes of `width_m`, centred on the carriageway (tests, synthetic scenes)."""
-        offsets = tuple((j - (count - 1) / 2) * width_m for j in range(count))
-        return LaneLayout(offsets, (width_m,) * count)
-
-    @property
-    def count(self) -> int:
-        return len(self.offsets_m)
-
-    @property
-    def road_width_m(self) -> float:
-        return sum(self.widths_m)
-
-    def exists(self, lane: int) -> bool:
-        return 0 <= lane < len(self.offsets_m)
-
-    def extent(self, lane: int) -> tuple[float, float]:
-        c, w = self.offsets_m[lane], self.widths_m[lane]
-        return c - w / 2, c + w / 2
-
-    def lane_of(self, d_m: float) -> int:
-        """The lane containing d (the nearest one when d is off the carriageway)."""
-        best, best_err = 0, math.inf
-        for j, (c, w) in enumerate(zip(self.offsets_m, self.widths_m)):
-            err = abs(d_m - c) - w / 2
-            if err <= 0:
-                return j
-            if err < best_err:
-                best, best_err = j, err
-        return best
-
-    def home_lane(self, rule: str = "middle") -> int:
-        """Where the Host settles. "middle": the middle lane (the paper's toMiddle -> 0), with an
-        even count the one right of the middle marking; "right": the rightmost lane."""
-        n = len(self.offsets_m)
-        if rule == "right":
-            return 0
-        return n // 2 if n % 2 else max(0, n // 2 - 1)
+from cosim.controller.base import LaneLayout
+from cosim.sensing.opponents import OPPONENTS_RANGE_M, Opponent
 
 
 @dataclass(frozen=True)
 class AgentParams:
-    range_m: float = 60.0  # m, the paper's sensor range for Agent states
+    range_m: float = OPPONENTS_RANGE_M  # m, the paper's sensor range for Agent states
     side_ds_m: float = 4.5  # m, |D_exact| below which an Agent is alongside (state 3)
     brake_decel_mps2: float = 6.0  # m/s^2 the Host surely reaches at brake 1 with ABS (~8 max)
     reaction_s: float = 0.2  # s, one perception period plus pedal and brake build-up
@@ -226,7 +173,6 @@ def slower_ahead_within(
 __all__ = [
     "AgentAssessment",
     "AgentParams",
-    "LaneLayout",
     "agent_state",
     "assess",
     "host_path",

@@ -4,7 +4,9 @@ It keeps a lane (or a lateral target with optional zigzag noise for data collect
 the car ahead with the Intelligent Driver Model, slows for bends ahead, and changes lanes when
 a slower car blocks it and the neighbouring lane is free. Steering is a Stanley controller with
 curvature feed-forward on a lateral target that slews to the target lane. Everything is a pure
-function of (Observation, AutopilotState).
+function of (Observation, AutopilotState); `Autopilot.decide` chains one function per step:
+lane ends, overtaking, collection lane hops, the lateral target, steering, bend speed, IDM,
+pedals.
 """
 
 from __future__ import annotations
@@ -15,7 +17,37 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from cosim.controller.base import Observation
-from cosim.state import HostCommand, VehicleState
+from cosim.sim.state import HostCommand, VehicleState
+
+VIEW_AHEAD_M = 150.0  # m along the road, centre to centre: the cars IDM and overtaking see
+# A lane is free when no car overlaps it (widened by FREE_MARGIN_M m each side: a car on the
+# marking counts) from FREE_BEHIND_M m plus FREE_CLOSING_S s of a faster car's closing speed
+# behind (it must not have to brake for the Host) to FREE_AHEAD_M m ahead; centre to centre.
+FREE_MARGIN_M = 0.3
+FREE_BEHIND_M = 15.0
+FREE_CLOSING_S = 3.0
+FREE_AHEAD_M = 30.0
+SLOWER_MARGIN_MPS = 2.0  # m/s under the speed cap: a car ahead slow enough to overtake
+# Lane hops (collection) pick the step to the next lane with the classic shader hash
+# fract(sin(x * 12.9898) * 43758.5453): sin at a large non-integer frequency, scaled so that
+# its low digits jump between consecutive hop indices; the integer part modulo the other lanes
+# gives an order that looks random yet repeats for a seed (via the seeded wander phase).
+HASH_FREQ = 12.9898  # rad per hop index
+HASH_SCALE = 43758.5453
+BEND_MARGIN_M = 20.0  # m added to the comfortable braking distance to look for bends
+MIN_KAPPA_PER_M = 1e-6  # 1/m: a straight's bend speed stays finite (1.7 km/s); the cap wins
+IDM_DELTA = 4  # IDM's acceleration exponent (Treiber's usual value)
+MIN_V_DES_MPS = 0.1  # m/s, IDM guard: no division by a zero desired speed
+MIN_GAP_M = 0.1  # m, IDM guard: no division by a zero or negative bumper gap
+THROTTLE_OFFSET = 0.15  # pedal at zero wanted acceleration: about a cruise against drag
+ABS_MIN_SPEED_MPS = 3.0  # m/s; below it the own ABS leaves the brake alone
+ABS_RELEASE = 0.5  # fraction of the brake kept while the wheels lock
+# Zigzag wander (collection): three sines at incommensurate frequencies (x the base one) so
+# the pattern does not repeat; amplitudes sum to WANDER_NORM: raw / WANDER_NORM is in [-1, 1].
+WANDER_FREQ_2, WANDER_FREQ_3 = 1.71, 0.53
+WANDER_AMP_2, WANDER_AMP_3 = 0.6, 0.4
+WANDER_NORM = 2.0
+NEVER_S = -1e9  # s, last_change_t_s before any change: every cooldown has passed
 
 
 @dataclass(frozen=True)
@@ -51,20 +83,22 @@ class AutopilotState:
     target_centre_m: float  # d of the target lane's centre when last seen
 
 
+# ---------------------------------------------------------------------- road and neighbours
 def _lane_centre(obs: Observation, s: float, lane: int) -> float:
+    """d (m) of the centre of `lane` at s, the index clamped to the lanes present."""
     offsets, _ = obs.road.lanes_at(s)
     return float(offsets[min(max(lane, 0), len(offsets) - 1)])
 
 
 def _cars_ahead(obs: Observation, host: VehicleState) -> list[tuple[float, VehicleState]]:
-    """(distance along the road m, car) of the Agents up to 150 m ahead of the Host."""
+    """(distance along the road m, car) of the Agents up to VIEW_AHEAD_M ahead of the Host."""
     road = obs.road
     out = []
     for car in obs.snapshot.agents:
         if math.isnan(car.s_m):
             continue
         ahead = float(road.ds_between(host.s_m, car.s_m))
-        if 0.0 < ahead <= 150.0:
+        if 0.0 < ahead <= VIEW_AHEAD_M:
             out.append((ahead, car))
     return out
 
@@ -85,21 +119,165 @@ def _gap_ahead(
 
 
 def _lane_free(obs: Observation, host: VehicleState, lane: int, p: AutopilotParams) -> bool:
-    """No car in `lane` from 15 m (plus closing speed x 3 s) behind to 30 m ahead."""
+    """No car in `lane` from FREE_BEHIND_M (+ closing x FREE_CLOSING_S) behind to FREE_AHEAD_M."""
     offsets, widths = obs.road.lanes_at(host.s_m)
     if not 0 <= lane < len(offsets):
         return False
-    lo, hi = offsets[lane] - widths[lane] / 2 - 0.3, offsets[lane] + widths[lane] / 2 + 0.3
+    lo = offsets[lane] - widths[lane] / 2 - FREE_MARGIN_M
+    hi = offsets[lane] + widths[lane] / 2 + FREE_MARGIN_M
     for car in obs.snapshot.agents:
         if math.isnan(car.s_m) or car.d_m + car.width_m / 2 < lo or car.d_m - car.width_m / 2 > hi:
             continue
         ahead = float(obs.road.ds_between(host.s_m, car.s_m))
         closing = max(0.0, car.speed_mps - host.speed_mps)
-        if -(15.0 + 3.0 * closing) < ahead < 30.0:
+        if -(FREE_BEHIND_M + FREE_CLOSING_S * closing) < ahead < FREE_AHEAD_M:
             return False
     return True
 
 
+# ---------------------------------------------------------------------- lane choice
+def _changed(st: AutopilotState, lane: int, centre_m: float, t_s: float) -> AutopilotState:
+    """st after a lane change to `lane` (centre at centre_m) decided at t_s."""
+    return replace(
+        st, target_lane=lane, target_centre_m=centre_m, last_change_t_s=t_s,
+        lane_changes=st.lane_changes + 1,
+    )  # fmt: skip
+
+
+def _leave_ending_lane(obs: Observation, st: AutopilotState, p: AutopilotParams) -> AutopilotState:
+    """Keep the target lane by its offset; step towards the lanes that go on where it ends."""
+    host = obs.snapshot.host
+    offsets, widths = obs.road.lanes_at(host.s_m)
+    # Follow the lane by its position, not its index: SUMO renumbers the lanes where one is
+    # added on the right.
+    lane = int(np.argmin(np.abs(offsets - st.target_centre_m)))
+    ahead = obs.road.lanes_at(host.s_m + p.lane_end_lookahead_m)[0]
+    going_on = float(ahead[np.argmin(np.abs(ahead - offsets[lane]))])
+    if abs(going_on - offsets[lane]) > 0.5 * widths[lane]:
+        # No lane ahead within half a width: this one ends (an acceleration lane).
+        nearer = int(np.argmin(np.abs(offsets - going_on)))
+        step_to = lane + (1 if nearer > lane else -1)
+        if _lane_free(obs, host, step_to, p):
+            return _changed(st, step_to, float(offsets[step_to]), obs.t_s)
+    return replace(st, target_lane=lane, target_centre_m=float(offsets[lane]))
+
+
+def _overtake(
+    obs: Observation, st: AutopilotState, cars_ahead: list[tuple[float, VehicleState]],
+    centre: float, p: AutopilotParams,
+) -> AutopilotState:  # fmt: skip
+    """Leave a slower car close ahead in the lane (centre `centre`): left if free, else right."""
+    host = obs.snapshot.host
+    offsets, widths = obs.road.lanes_at(host.s_m)
+    width = widths[st.target_lane]
+    gap, lead_v = _gap_ahead(cars_ahead, host, centre - width / 2, centre + width / 2)
+    if not (
+        p.lane_change
+        and gap < p.overtake_gap_m
+        and lead_v < obs.max_speed_mps - SLOWER_MARGIN_MPS
+        and obs.t_s - st.last_change_t_s > p.change_cooldown_s
+    ):
+        return st
+    for lane in (st.target_lane + 1, st.target_lane - 1):  # SUMO's +1 is the lane on the left
+        if _lane_free(obs, host, lane, p):
+            return _changed(st, lane, float(offsets[lane]), obs.t_s)
+    return st
+
+
+def _hop_step(hop: int, phase: float) -> int:
+    """Pseudo-random non-negative integer of the hop index, fixed by the seeded phase."""
+    return int(abs(math.sin(hop * HASH_FREQ + phase)) * HASH_SCALE)
+
+
+def _lane_hop(obs: Observation, st: AutopilotState, p: AutopilotParams) -> AutopilotState:
+    """Data collection: every lane_hop_period_s move to another free lane, in a seeded order."""
+    if not (p.lane_hop_period_s > 0 and obs.t_s - st.last_change_t_s > p.lane_hop_period_s):
+        return st
+    host = obs.snapshot.host
+    offsets = obs.road.lanes_at(host.s_m)[0]
+    lanes = len(offsets)
+    hop = int(obs.t_s / p.lane_hop_period_s)
+    step = 1 + _hop_step(hop, st.phases[0]) % (lanes - 1 or 1)  # 1 .. lanes - 1 lanes left
+    lane = (st.target_lane + step) % lanes
+    if lane != st.target_lane and _lane_free(obs, host, lane, p):
+        return _changed(st, lane, float(offsets[lane]), obs.t_s)
+    return st
+
+
+# ---------------------------------------------------------------------- steering
+def _wander(t: float, ph: tuple[float, float, float], p: AutopilotParams) -> float:
+    """Lateral zigzag (m) around the lane centre at time t (collection), else 0."""
+    if p.zigzag_amplitude_m <= 0:
+        return 0.0
+    w = 2 * math.pi / p.zigzag_period_s
+    raw = math.sin(w * t + ph[0]) + WANDER_AMP_2 * math.sin(WANDER_FREQ_2 * w * t + ph[1])
+    raw += WANDER_AMP_3 * math.sin(WANDER_FREQ_3 * w * t + ph[2])
+    return p.zigzag_amplitude_m * raw / WANDER_NORM
+
+
+def _slew_target(obs: Observation, st: AutopilotState, p: AutopilotParams) -> AutopilotState:
+    """Move the lateral target towards the target lane's centre at lateral_rate_mps."""
+    centre_now = _lane_centre(obs, obs.snapshot.host.s_m, st.target_lane)
+    step = p.lateral_rate_mps * p.period_s  # m per decision
+    return replace(st, d_ref_m=st.d_ref_m + min(step, max(-step, centre_now - st.d_ref_m)))
+
+
+def _steer(obs: Observation, st: AutopilotState, v: float, p: AutopilotParams) -> float:
+    """Stanley on the lateral target (plus wander) with curvature feed-forward, over the lock."""
+    road, car, host = obs.road, obs.car, obs.snapshot.host
+    # Road heading and curvature at the front axle, half a wheelbase ahead of the centre.
+    s_front = host.s_m + 0.5 * obs.car_params.wheelbase_m
+    heading_error = math.remainder(float(road.tangent_yaw(s_front)) - car.yaw_rad, math.tau)
+    error = st.d_ref_m + _wander(obs.t_s, st.phases, p) - host.d_m
+    wheelbase = obs.car_params.wheelbase_m
+    delta = (
+        math.atan(wheelbase * float(road.curvature(s_front)))
+        + heading_error
+        + math.atan2(p.stanley_gain * error, v + p.stanley_soft_mps)
+    )
+    return delta / obs.car_params.steer_lock_rad
+
+
+# ---------------------------------------------------------------------- speed and pedals
+def _bend_speed(obs: Observation, v: float, p: AutopilotParams) -> float:
+    """Desired speed (m/s): the cap, or less for the sharpest bend within braking distance."""
+    brake_dist = v * v / (2 * p.comfort_decel_mps2) + BEND_MARGIN_M
+    kappa = obs.road.max_curvature_ahead(obs.snapshot.host.s_m, brake_dist)
+    return min(obs.max_speed_mps, math.sqrt(p.lateral_accel_mps2 / max(kappa, MIN_KAPPA_PER_M)))
+
+
+def _follow_band(host: VehicleState, centre: float, target_centre: float) -> tuple[float, float]:
+    """Lateral band (m) the Host occupies: its d and both lane centres, +- half its width."""
+    lo = min(host.d_m, centre) - host.width_m / 2
+    hi = max(host.d_m, centre) + host.width_m / 2
+    return min(lo, target_centre - host.width_m / 2), max(hi, target_centre + host.width_m / 2)
+
+
+def _idm_accel(v: float, v_des: float, gap: float, lead_v: float, p: AutopilotParams) -> float:
+    """IDM acceleration (m/s^2) towards v_des behind a car `gap` m ahead at lead_v (inf: none)."""
+    a_free = p.accel_mps2 * (1.0 - (v / max(v_des, MIN_V_DES_MPS)) ** IDM_DELTA)
+    if not gap < math.inf:
+        return a_free
+    dv = v - lead_v
+    s_star = (
+        p.standstill_gap_m
+        + v * p.headway_s
+        + v * dv / (2 * math.sqrt(p.accel_mps2 * p.comfort_decel_mps2))
+    )
+    return a_free - p.accel_mps2 * (max(s_star, 0.0) / max(gap, MIN_GAP_M)) ** 2
+
+
+def _pedals(a: float, v: float, wheels_mps: float, p: AutopilotParams) -> tuple[float, float]:
+    """(accel, brake) pedals for acceleration a, the brake eased while the wheels lock."""
+    if a >= 0:
+        return min(1.0, p.accel_gain * a + THROTTLE_OFFSET), 0.0
+    brake = min(1.0, -a / p.decel_per_brake)
+    if v > ABS_MIN_SPEED_MPS and wheels_mps < (1 - p.lock_slip) * v:
+        brake *= ABS_RELEASE
+    return 0.0, brake
+
+
+# ---------------------------------------------------------------------- one decision
 class Autopilot:
     def __init__(self, params: AutopilotParams, seed: int = 0) -> None:
         self.p = params
@@ -111,117 +289,21 @@ class Autopilot:
         phases = tuple(np.random.default_rng(self.seed).uniform(0, 2 * math.pi, 3).tolist())
         lane = max(lane, 0)
         centre = _lane_centre(obs, host.s_m, lane)
-        return AutopilotState(lane, -1e9, 0, phases, host.d_m, centre)
-
-    def _wander(self, t: float, st: AutopilotState) -> float:
-        p = self.p
-        if p.zigzag_amplitude_m <= 0:
-            return 0.0
-        w = 2 * math.pi / p.zigzag_period_s
-        ph = st.phases
-        raw = math.sin(w * t + ph[0]) + 0.6 * math.sin(1.71 * w * t + ph[1])
-        raw += 0.4 * math.sin(0.53 * w * t + ph[2])
-        return p.zigzag_amplitude_m * raw / 2.0
+        return AutopilotState(lane, NEVER_S, 0, phases, host.d_m, centre)
 
     def decide(self, obs: Observation, st: AutopilotState) -> tuple[HostCommand, AutopilotState]:
-        p, road, car = self.p, obs.road, obs.car
-        host = obs.snapshot.host
-        v = max(0.0, car.speed_mps)
-        offsets, widths = road.lanes_at(host.s_m)
-        lanes = len(offsets)
-        # Follow the lane by its position, not its index: SUMO renumbers the lanes where one is
-        # added on the right.
-        lane = int(np.argmin(np.abs(offsets - st.target_centre_m)))
-        ahead = road.lanes_at(host.s_m + p.lane_end_lookahead_m)[0]
-        going_on = float(ahead[np.argmin(np.abs(ahead - offsets[lane]))])
-        if abs(going_on - offsets[lane]) > 0.5 * widths[lane]:
-            # This lane ends ahead (an acceleration lane): move towards the lanes that go on.
-            nearer = int(np.argmin(np.abs(offsets - going_on)))
-            step_to = lane + (1 if nearer > lane else -1)
-            if _lane_free(obs, host, step_to, p):
-                lane = step_to
-                st = replace(st, last_change_t_s=obs.t_s, lane_changes=st.lane_changes + 1)
-        st = replace(st, target_lane=lane, target_centre_m=float(offsets[lane]))
-        # --- lane choice: overtake a slower car on the left, else on the right.
-        width = road.lanes_at(host.s_m)[1][st.target_lane]
+        p, host = self.p, obs.snapshot.host
+        v = max(0.0, obs.car.speed_mps)
+        st = _leave_ending_lane(obs, st, p)
+        # The lane kept so far: the IDM keeps watching it during a change decided below.
         centre = _lane_centre(obs, host.s_m, st.target_lane)
-        cars_ahead = _cars_ahead(obs, host)  # both gap checks below read it
-        gap, lead_v = _gap_ahead(cars_ahead, host, centre - width / 2, centre + width / 2)
-        free_v = obs.max_speed_mps
-        if (
-            p.lane_change
-            and gap < p.overtake_gap_m
-            and lead_v < free_v - 2.0
-            and obs.t_s - st.last_change_t_s > p.change_cooldown_s
-        ):
-            for lane in (st.target_lane + 1, st.target_lane - 1):
-                if _lane_free(obs, host, lane, p):
-                    st = replace(
-                        st,
-                        target_centre_m=float(offsets[lane]),
-                        target_lane=lane,
-                        last_change_t_s=obs.t_s,
-                        lane_changes=st.lane_changes + 1,
-                    )
-                    break
-        if p.lane_hop_period_s > 0 and obs.t_s - st.last_change_t_s > p.lane_hop_period_s:
-            # Data collection: visit every lane, in a seeded pseudo-random order.
-            hop = int(obs.t_s / p.lane_hop_period_s)
-            step = 1 + int(abs(math.sin(hop * 12.9898 + st.phases[0])) * 43758.5453) % (
-                lanes - 1 or 1
-            )
-            lane = (st.target_lane + step) % lanes
-            if lane != st.target_lane and _lane_free(obs, host, lane, p):
-                st = replace(
-                    st,
-                    target_lane=lane,
-                    target_centre_m=float(offsets[lane]),
-                    last_change_t_s=obs.t_s,
-                    lane_changes=st.lane_changes + 1,
-                )
-        # --- steering: Stanley on a lateral target that slews towards the target lane's
-        # centre (plus wander), with the road's curvature as feed-forward.
-        centre_now = _lane_centre(obs, host.s_m, st.target_lane)
-        step = p.lateral_rate_mps * p.period_s
-        d_ref = st.d_ref_m + min(step, max(-step, centre_now - st.d_ref_m))
-        st = replace(st, d_ref_m=d_ref)
-        s_front = host.s_m + 0.5 * obs.car_params.wheelbase_m
-        heading_error = math.remainder(float(road.tangent_yaw(s_front)) - car.yaw_rad, math.tau)
-        error = d_ref + self._wander(obs.t_s, st) - host.d_m
-        wheelbase = obs.car_params.wheelbase_m
-        delta = (
-            math.atan(wheelbase * float(road.curvature(s_front)))
-            + heading_error
-            + math.atan2(p.stanley_gain * error, v + p.stanley_soft_mps)
-        )
-        steer = delta / obs.car_params.steer_lock_rad
-        # --- speed: bends ahead, then IDM on the car ahead in either lane we occupy.
-        brake_dist = v * v / (2 * p.comfort_decel_mps2) + 20.0
-        kappa = road.max_curvature_ahead(host.s_m, brake_dist)
-        v_des = min(obs.max_speed_mps, math.sqrt(p.lateral_accel_mps2 / max(kappa, 1e-6)))
-        lo = min(host.d_m, centre) - host.width_m / 2
-        hi = max(host.d_m, centre) + host.width_m / 2
+        cars_ahead = _cars_ahead(obs, host)
+        st = _lane_hop(obs, _overtake(obs, st, cars_ahead, centre, p), p)
+        st = _slew_target(obs, st, p)
+        steer = _steer(obs, st, v, p)
+        v_des = _bend_speed(obs, v, p)
         target_centre = _lane_centre(obs, host.s_m, st.target_lane)
-        lo, hi = (
-            min(lo, target_centre - host.width_m / 2),
-            max(hi, target_centre + host.width_m / 2),
-        )
-        gap, lead_v = _gap_ahead(cars_ahead, host, lo, hi)
-        a_free = p.accel_mps2 * (1.0 - (v / max(v_des, 0.1)) ** 4)
-        if gap < math.inf:
-            dv = v - lead_v
-            s_star = (
-                p.standstill_gap_m
-                + v * p.headway_s
-                + v * dv / (2 * math.sqrt(p.accel_mps2 * p.comfort_decel_mps2))
-            )
-            a = a_free - p.accel_mps2 * (max(s_star, 0.0) / max(gap, 0.1)) ** 2
-        else:
-            a = a_free
-        if a >= 0:
-            accel, brake = min(1.0, p.accel_gain * a + 0.15), 0.0
-        else:
-            accel, brake = 0.0, min(1.0, -a / p.decel_per_brake)
-            if v > 3.0 and car.avg_wheels_speed_mps < (1 - p.lock_slip) * v:
-                brake *= 0.5
+        gap, lead_v = _gap_ahead(cars_ahead, host, *_follow_band(host, centre, target_centre))
+        a = _idm_accel(v, v_des, gap, lead_v, p)
+        accel, brake = _pedals(a, v, obs.car.avg_wheels_speed_mps, p)
         return HostCommand(steer, accel, brake).clipped(), st

@@ -1,10 +1,10 @@
 """The DeepDriving baseline (Chen et al., ICCV 2015): its controller on the fourteen indicators.
 
-Reimplemented from the facts in reference/deepdriving.md and the published controller's
-structure: one decision per step, inputs only the perceived fourteen (cosim.affordance's
-DeepDrivingIndicators; no opponents sensor: that is what the seed paper adds), the Host's
-longitudinal speed, and the lane count of the network at the Host's position (the original
-was built once per lane count; 1, 2 and >= 3 lanes here, 3-lane logic above three).
+Reimplemented from DeepDriving's published controller: one decision per step, inputs only the
+perceived fourteen (cosim.sensing.affordance's DeepDrivingIndicators; no opponents sensor:
+that is what the seed paper adds), the Host's longitudinal speed, and the lane count of the
+map at the Host's position (Observation.lanes; the original was built once per lane count: 1,
+2 and >= 3 lanes here, 3-lane logic above three).
 
 - Steering: steer = (angle - centre_line / road_width) / steer_lock / coe_steer with DeepDriving's
   road_width 8 and steer_lock 0.541052 rad (its TORCS car's lock: our car turns its wheels by
@@ -33,9 +33,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
-from cosim.affordance import DeepDrivingIndicators
 from cosim.controller.base import Observation
-from cosim.state import HostCommand
+from cosim.sensing.affordance import DeepDrivingIndicators
+from cosim.sim.state import HostCommand
 
 DD_TOP_SPEED_MPS = 20.0  # DeepDriving's v_max in its own units (m/s)
 
@@ -271,13 +271,8 @@ class DeepDriving:
     def __init__(self, params: DeepDrivingParams | None = None) -> None:
         self.p = params or DeepDrivingParams()
 
-    def _lanes(self, obs: Observation) -> int:
-        # The lane count of the network where the Host is: which variant of the controller.
-        return len(obs.road.lanes_at(obs.snapshot.host.s_m)[0])
-
     def initial_state(self, obs: Observation) -> DeepDrivingState:
-        lanes = self._lanes(obs) if obs.snapshot.host is not None else 3
-        timer = self.p.timer_3lane if lanes >= 3 else self.p.timer_2lane
+        timer = self.p.timer_3lane if obs.lanes.count >= 3 else self.p.timer_2lane
         return DeepDrivingState(timer_set=timer)
 
     def decide(
@@ -288,7 +283,7 @@ class DeepDriving:
         return decide(
             obs.dd_indicators,
             max(0.0, obs.car.speed_mps),
-            self._lanes(obs),
+            obs.lanes.count,  # the lane count where the Host is: which variant of the controller
             obs.max_speed_mps,
             st,
             self.p,

@@ -1,14 +1,12 @@
-"""Camera perception: CNNs mapping a camera frame to the paper's indicators (or DeepDriving's 14).
+"""Camera perception: a frame to the paper's five indicators (or DeepDriving's fourteen).
 
-- targets     label names, output slots, normalisation, the masked weighted MAE loss
-- models      AlexNet+, GoogLeNet, GoogLeNet+, compact (registry: build_model)
-- dataset     DatasetWriter (collection) and FrameDataset (memory-mapped training reader)
-- train       train(TrainConfig, data_dir, out_dir): the paper's two-step recipe, resumable
-- evaluate    evaluate(checkpoint, data_dir, out_dir): sMAE (Table 1); Predictor for the loop
-- checkpoint  save_checkpoint / load_checkpoint
+- seam       Perceived, the Estimator protocol, RateLimited (the loop's perception rate)
+- oracle     ground truth, optionally noisy
+- cnn        CnnEstimator: render the camera, run a checkpoint; check_compatible
+- predictor  a checkpoint made fast at batch 1 (BN and input folding, TorchScript)
+- inputs     frame -> model input (resize, normalise); targets: outputs <-> indicators
+- checkpoint save_checkpoint / load_checkpoint; models: the architectures (build_model)
+- training   datasets, the training loop, sMAE evaluation (offline)
 
-The package itself imports nothing: import the modules (`from cosim.perception.train import
-train`), so the oracle perception path never loads torch.
+The package itself imports nothing, so the oracle path never loads torch.
 """
-
-from __future__ import annotations

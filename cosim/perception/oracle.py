@@ -1,10 +1,7 @@
-"""Perception seam and its oracle: ground-truth indicators, optionally noisy, at the CNN's rate.
+"""The oracle estimator, `perception.kind: oracle`: the true indicators, optionally noisy.
 
-`RateLimited` is the seam the run loop calls every step: it asks an estimator for new
-indicators every 1/rate_hz seconds (15 Hz in the paper against TORCS's 30 Hz images) and hands
-back the last estimate in between. Any estimator fits: `OracleEstimator` (here) returns the true
-indicators of cosim.affordance, plus Gaussian noise of a given std per indicator in physical
-units; a CNN estimator renders the camera image and decodes the network's outputs instead.
+It returns the step's ground truth (cosim.sensing.affordance) plus Gaussian noise of a given
+std per indicator in physical units, behind the same seam as the CNN (cosim.perception.seam).
 
 Noise on the fourteen DeepDriving indicators reuses the five's stds where the quantity matches:
 angle -> angle_rad, every ACTIVE toMarking_* -> to_middle_m (independent draws), dist_LL and
@@ -16,46 +13,30 @@ of std sigma has a mean absolute error of sigma * sqrt(2/pi) ~ 0.8 sigma.
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass
-
 import numpy as np
 
-from cosim.affordance import (
+from cosim.perception.seam import Perceived
+from cosim.sensing.affordance import (
     DIST_CAP_M,
     DeepDrivingIndicators,
+    GroundTruth,
     IndicatorNoise,
     Indicators,
-    ground_truth,
 )
-from cosim.road import Road
-from cosim.state import Snapshot
+from cosim.sim.state import Snapshot
 
 _STREAM = 0x0AC1E  # separates the oracle's random stream from the sensor's
-
-
-@dataclass(frozen=True)
-class Perceived:
-    """One perception result: both indicator sets and the time of the image they came from."""
-
-    five: Indicators
-    fourteen: DeepDrivingIndicators
-    t_s: float
-
-
-Estimator = Callable[[Snapshot], Perceived]
 
 
 class OracleEstimator:
     """Ground truth (+ optional noise): `kind: oracle`."""
 
-    def __init__(self, road: Road, noise: IndicatorNoise | None = None, seed: int = 0) -> None:
-        self.road = road
+    def __init__(self, noise: IndicatorNoise | None = None, seed: int = 0) -> None:
         self.noise = noise or IndicatorNoise()
         self.seed = seed
 
-    def __call__(self, snap: Snapshot) -> Perceived:
-        five, fourteen = ground_truth(snap, self.road)
+    def __call__(self, snap: Snapshot, truth: GroundTruth) -> Perceived:
+        five, fourteen = truth
         if self.noise.any:
             rng = np.random.default_rng((self.seed, snap.step, _STREAM))
             five, fourteen = add_noise(five, fourteen, self.noise, rng)
@@ -106,30 +87,3 @@ def add_noise(
         f.fast,
     )
     return noisy5, noisy14
-
-
-class RateLimited:
-    """The seam: a new estimate every 1/rate_hz s of simulated time, the last one in between.
-
-    The only mutable object of the perception path; the run loop owns it for one run.
-    """
-
-    def __init__(self, estimate: Estimator, rate_hz: float) -> None:
-        self.estimate = estimate
-        self.period_s = 1.0 / rate_hz
-        self._next_t_s = -1.0
-        self._last: Perceived | None = None
-
-    def observe(self, snap: Snapshot) -> Perceived:
-        # A small tolerance: 1/15 s is not a multiple of the float 1/30 s.
-        t = snap.t_s
-        if self._last is None or t >= self._next_t_s - 1e-6:
-            first = self._last is None
-            self._last = self.estimate(snap)
-            self._next_t_s = (t if first else self._next_t_s) + self.period_s
-            if self._next_t_s <= t + 1e-6:  # fell behind (a step longer than the period)
-                self._next_t_s = t + self.period_s
-        return self._last
-
-
-__all__ = ["IndicatorNoise", "OracleEstimator", "Perceived", "RateLimited", "add_noise"]

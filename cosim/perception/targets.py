@@ -6,7 +6,7 @@ cosim.perception.models has 14 sigmoid outputs; an *indicator set* says which ph
 each output slot estimates and how it is scaled into (0, 1).
 
 - "deepdriving14": Chen et al.'s 14 indicators in their order and with their affine maps
-  (reference/deepdriving.md).
+  (docs/indicators.md).
 - "paper5": Lee et al. keep the 14 neurons for their 5 indicators. Angle sits in slot 0 and
   D1, D2, D3 in slots 10, 11, 12 (the paper: distLL = D1, distMM = D2, distRR = D3), all with the
   DeepDriving maps. toMiddle has no DeepDriving counterpart; it takes slot 1 with its own map
@@ -14,11 +14,11 @@ each output slot estimates and how it is scaled into (0, 1).
   carriageway of 4 m lanes is 12 m wide, so the host centre stays within ±6 m of the centreline
   plus a margin for straddling the edge. The other nine slots are masked out of the loss.
 
-Clipping: `encode` caps distances at 75 m (DeepDriving's "no car" value) and clips every other
-label to the physical interval whose image is [0, 1], the closure of the sigmoid's range, so a
-target is always reachable in the limit. `decode` inverts the affine map and applies the same
-clip, so decode(encode(x)) == x for values inside those intervals and equals the clipped value
-outside them.
+Clipping: `encode` caps distances at DIST_CAP_M, 75 m (the top of DeepDriving's distance
+range), and clips every other label to the physical interval whose image is [0, 1], the
+closure of the sigmoid's range, so a target is always reachable in the limit. `decode` inverts
+the affine map and applies the same clip, so decode(encode(x)) == x for values inside those
+intervals and equals the clipped value outside them.
 """
 
 from __future__ import annotations
@@ -30,31 +30,13 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-NUM_OUTPUTS = 14
-DIST_CAP_M = 75.0
+from cosim.sensing.affordance import DIST_CAP_M
 
-PAPER5_NAMES = ("angle", "to_middle", "d1", "d2", "d3")
-DEEPDRIVING14_NAMES = (
-    "angle",
-    "to_marking_l",
-    "to_marking_m",
-    "to_marking_r",
-    "dist_l",
-    "dist_r",
-    "to_marking_ll",
-    "to_marking_ml",
-    "to_marking_mr",
-    "to_marking_rr",
-    "dist_ll",
-    "dist_mm",
-    "dist_rr",
-    "fast",
-)
-# Columns of a dataset's label table, in this order (angle is shared by both sets).
-LABEL_NAMES = PAPER5_NAMES + DEEPDRIVING14_NAMES[1:]
+NUM_OUTPUTS = 14
+
 # The paper (Table 3): distLL = D1, distMM = D2, distRR = D3.
 DEEPDRIVING_TO_PAPER = {"dist_ll": "d1", "dist_mm": "d2", "dist_rr": "d3"}
-# Distances to preceding cars: capped at DIST_CAP_M ("no car in range").
+# Distances to preceding cars: capped at DIST_CAP_M (the top of the distance range).
 DIST_NAMES = frozenset({"d1", "d2", "d3", "dist_l", "dist_r", "dist_ll", "dist_mm", "dist_rr"})
 
 

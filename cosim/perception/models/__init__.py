@@ -16,8 +16,6 @@ from cosim.perception.models.compact import (
     COMPACT_INPUT_SIZE,
     CompactNet,
     compact,
-    fold_input_normalisation,
-    fuse_for_inference,
 )
 from cosim.perception.models.googlenet import (
     GOOGLENET_INPUT_SIZE,
@@ -88,8 +86,6 @@ __all__ = [
     "build_model",
     "builder_kwargs",
     "compact",
-    "fold_input_normalisation",
-    "fuse_for_inference",
     "googlenet",
     "googlenet_plus",
     "last_fc_layers",

@@ -1,8 +1,12 @@
 """AlexNet+ (DeepDriving, Chen et al. 2015): AlexNet with pooling before LRN and four FC layers.
 
-Architecture as in reference/deepdriving.md; layer hyper-parameters not stated there (paddings,
-LRN constants, pooling 3×3 stride 2 rounded up) are Caffe's AlexNet ones, which DeepDriving's
-prototxt inherits. Default input 210×280 (H×W, the TORCS 640×480 screen resized).
+Architecture as DeepDriving's network definition gives it (docs/indicators.md has its outputs):
+conv1 96@11×11 stride 4 → max-pool → LRN → conv2 256@5×5 groups 2 → max-pool → LRN → conv3
+384@3×3 → conv4 384@3×3 groups 2 → conv5 256@3×3 groups 2 → max-pool, then FC 4096 → 4096 →
+256 → 14 with dropout 0.5 on the first three and sigmoid outputs. Hyper-parameters it leaves
+to Caffe (paddings, LRN constants, pooling 3×3 stride 2 rounded up) are Caffe's AlexNet ones,
+which DeepDriving's prototxt inherits. Default input 210×280 (H×W, the TORCS 640×480 screen
+resized).
 """
 
 from __future__ import annotations

@@ -12,23 +12,19 @@ stride-4 conv, with widths (16, 32, 48, 64, 64): 186 k parameters, 0.23 ms a fra
 first shipped model used the 5×5 stride-2 "conv5" stem with widths (24, 32, 48, 64, 64):
 419 k parameters, 0.68 ms. Both figures are batch 1 on this 2-core Xeon with
 torch.set_num_threads(1), inference_mode, BN folded and channels_last; the Predictor's oneDNN
-Graph fusion (cosim.perception.evaluate) takes the patch4 model to ~0.1 ms. In 4,000-iteration
+Graph fusion (cosim.perception.predictor) takes the patch4 model to ~0.1 ms. In 4,000-iteration
 trials on data/train, patch4 reached a validation loss of 0.0121 and conv5 0.0131. Time
 goes with the size of the first feature maps, not with the channel count: (53, 70) after
 conv5 against (26, 35) after patch4.
 
-At inference, `fuse_for_inference` folds every BatchNorm into its convolution (fewer kernels
-per frame) and returns a copy in eval mode; `fold_input_normalisation` moves the input's
-per-channel normalisation into an unpadded stem.
+For the closed loop, cosim.perception.predictor folds every BatchNorm into its convolution and
+the input's per-channel normalisation into an unpadded stem.
 """
 
 from __future__ import annotations
 
-import copy
-
 import torch
 from torch import nn
-from torch.nn.utils.fusion import fuse_conv_bn_eval
 
 COMPACT_INPUT_SIZE = (105, 140)
 COMPACT_WIDTHS = (24, 32, 64, 96, 96)
@@ -91,53 +87,6 @@ class CompactNet(nn.Module):
     def last_fc_layers(self) -> list[nn.Module]:
         """The layer re-initialised to zero and fine-tuned in the paper's second training step."""
         return [self.fc]
-
-
-def fuse_for_inference(model: nn.Module) -> nn.Module:
-    """An eval-mode copy with each Conv2d → BatchNorm2d pair in a Sequential folded into one conv.
-
-    Works for any model (pairs are found inside every nn.Sequential); models without such pairs
-    come back as a plain eval-mode copy.
-    """
-    model = copy.deepcopy(model).eval()
-    for seq in [m for m in model.modules() if isinstance(m, nn.Sequential)]:
-        children = list(seq)
-        fused: list[nn.Module] = []
-        i = 0
-        while i < len(children):
-            a = children[i]
-            b = children[i + 1] if i + 1 < len(children) else None
-            if isinstance(a, nn.Conv2d) and isinstance(b, nn.BatchNorm2d):
-                fused.append(fuse_conv_bn_eval(a, b))
-                i += 2
-            else:
-                fused.append(a)
-                i += 1
-        if len(fused) != len(children):
-            for name in list(seq._modules):
-                del seq._modules[name]
-            for j, m in enumerate(fused):
-                seq.add_module(str(j), m)
-    return model
-
-
-def fold_input_normalisation(model: nn.Module, scale: torch.Tensor, shift: torch.Tensor) -> bool:
-    """Fold a per-channel input map x·scale + shift into a CompactNet's stem, in place.
-
-    Exact only for a stem without padding (a padded conv would see the zeros of raw-pixel
-    space where the model was trained on the zeros of normalised space), so it is done for
-    those alone. True when folded: the model then takes raw 0..255 pixels.
-    """
-    stem = model.features[0] if isinstance(model, CompactNet) else None
-    if not isinstance(stem, nn.Conv2d) or any(stem.padding) or stem.groups != 1:
-        return False
-    with torch.no_grad():
-        weight = stem.weight.clone()
-        bias = stem.bias.clone() if stem.bias is not None else torch.zeros(stem.out_channels)
-        # conv(x·s + t) = conv'(x) with w' = w·s (per input channel), b' = b + Σ w·t.
-        stem.weight.copy_(weight * scale.view(1, -1, 1, 1))
-        stem.bias = nn.Parameter(bias + (weight * shift.view(1, -1, 1, 1)).sum(dim=(1, 2, 3)))
-    return True
 
 
 def compact(

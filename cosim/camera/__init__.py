@@ -1,0 +1,1 @@
+"""The Host's front camera: its model, ground raster, cars and appearance (cosim.render draws)."""

@@ -1,0 +1,1 @@
+"""Configuration machinery: strict YAML into frozen dataclasses, `--set`, the reference page."""

@@ -1,0 +1,259 @@
+"""Frozen dataclasses from YAML: strict typed parsing, key-path errors, `--set` overrides.
+
+Every config field is declared with `param(default, doc, ...)`: the doc string (unit and reason)
+lives beside the default, once, and cosim.config.reference turns it into the reference page.
+Parsing is strict: an unknown key, a wrong type or a value out of range raises `ConfigError`
+whose message starts with the dotted key path, e.g. `agents.count: expected int >= 0, got -3`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import types
+import typing
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any, Literal, TypeVar, get_args, get_origin
+
+import yaml
+
+T = TypeVar("T")
+
+
+class ConfigError(ValueError):
+    """A bad configuration value; str(error) is one line naming the key path."""
+
+
+def param(
+    default: Any,
+    doc: str,
+    *,
+    min: float | None = None,  # noqa: A002 - mirrors the YAML reference wording
+    max: float | None = None,  # noqa: A002
+) -> Any:
+    """A dataclass field with its documentation and optional inclusive numeric bounds."""
+    meta = {"doc": doc, "min": min, "max": max}
+    if isinstance(default, (dict, list)) or dataclasses.is_dataclass(default):
+        value = default
+        return dataclasses.field(default_factory=lambda: _copy(value), metadata=meta)
+    return dataclasses.field(default=default, metadata=meta)
+
+
+def _copy(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _copy(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_copy(v) for v in value]
+    return value
+
+
+def type_name(tp: Any) -> str:
+    origin = get_origin(tp)
+    if origin is Literal:
+        return " or ".join(repr(a) for a in get_args(tp))
+    if origin in (typing.Union, types.UnionType):
+        return " or ".join(type_name(a) for a in get_args(tp))
+    if origin is tuple:
+        args = get_args(tp)
+        if len(args) == 2 and args[1] is Ellipsis:
+            return f"list of {type_name(args[0])}"
+        return "list [" + ", ".join(type_name(a) for a in args) + "]"
+    if origin in (dict, Mapping):
+        k, v = get_args(tp)
+        return f"mapping {type_name(k)} -> {type_name(v)}"
+    if tp is type(None):
+        return "null"
+    if dataclasses.is_dataclass(tp):
+        return "mapping"
+    return getattr(tp, "__name__", str(tp))
+
+
+def _describe(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _coerce(tp: Any, value: Any, path: str) -> Any:
+    """Check `value` against the annotation `tp`; return it converted (lists -> tuples)."""
+    origin = get_origin(tp)
+    if tp is Any:
+        return value
+    if origin in (typing.Union, types.UnionType):
+        options = get_args(tp)
+        if value is None and type(None) in options:
+            return None
+        for option in options:
+            if option is type(None):
+                continue
+            try:
+                return _coerce(option, value, path)
+            except ConfigError:
+                continue
+        raise ConfigError(f"{path}: expected {type_name(tp)}, got {_describe(value)}")
+    if origin is Literal:
+        if value in get_args(tp):
+            return value
+        raise ConfigError(f"{path}: expected one of {type_name(tp)}, got {_describe(value)}")
+    if dataclasses.is_dataclass(tp):
+        if isinstance(value, tp):
+            return value
+        if not isinstance(value, Mapping):
+            raise ConfigError(f"{path}: expected a mapping, got {_describe(value)}")
+        return build(tp, value, path)
+    if origin is tuple:
+        if not isinstance(value, (list, tuple)):
+            raise ConfigError(f"{path}: expected {type_name(tp)}, got {_describe(value)}")
+        args = get_args(tp)
+        if len(args) == 2 and args[1] is Ellipsis:
+            return tuple(_coerce(args[0], v, f"{path}[{i}]") for i, v in enumerate(value))
+        if len(args) != len(value):
+            raise ConfigError(f"{path}: expected {len(args)} items, got {len(value)}")
+        return tuple(_coerce(a, v, f"{path}[{i}]") for i, (a, v) in enumerate(zip(args, value)))
+    if origin in (dict, Mapping):
+        if not isinstance(value, Mapping):
+            raise ConfigError(f"{path}: expected {type_name(tp)}, got {_describe(value)}")
+        key_tp, value_tp = get_args(tp)
+        return {
+            _coerce(key_tp, k, f"{path}"): _coerce(value_tp, v, f"{path}.{k}")
+            for k, v in value.items()
+        }
+    if tp is bool:
+        if isinstance(value, bool):
+            return value
+    elif tp is int:
+        if isinstance(value, int) and not isinstance(value, bool):
+            return value
+    elif tp is float:
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            return float(value)
+    elif tp is str:
+        if isinstance(value, str):
+            return value
+        if isinstance(value, int) and not isinstance(value, bool):
+            return str(value)  # YAML reads numeric ids (OSM edge ids) as ints
+    else:
+        raise TypeError(f"{path}: unsupported annotation {tp!r}")
+    raise ConfigError(f"{path}: expected {type_name(tp)}, got {_describe(value)}")
+
+
+def _check_range(field: dataclasses.Field, value: Any, path: str) -> None:
+    lo, hi = field.metadata.get("min"), field.metadata.get("max")
+    if value is None or (lo is None and hi is None):
+        return
+    values = value if isinstance(value, tuple) else (value,)
+    for v in values:
+        if not isinstance(v, (int, float)):
+            continue
+        if (lo is not None and v < lo) or (hi is not None and v > hi):
+            bounds = " and ".join(
+                b
+                for b in (
+                    f">= {lo}" if lo is not None else "",
+                    f"<= {hi}" if hi is not None else "",
+                )
+                if b
+            )
+            raise ConfigError(f"{path}: expected a value {bounds}, got {_describe(v)}")
+
+
+def build(cls: type[T], data: Mapping[str, Any] | None, path: str = "") -> T:
+    """Build the frozen dataclass `cls` from a mapping, strictly (see the module docstring)."""
+    data = {} if data is None else data
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"{path or '<top>'}: expected a mapping, got {_describe(data)}")
+    hints = typing.get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
+    unknown = [k for k in data if k not in fields]
+    if unknown:
+        where = f"{path}.{unknown[0]}" if path else str(unknown[0])
+        raise ConfigError(f"{where}: unknown key (known: {', '.join(sorted(fields))})")
+    kwargs = {}
+    for name, value in data.items():
+        key_path = f"{path}.{name}" if path else name
+        coerced = _coerce(hints[name], value, key_path)
+        _check_range(fields[name], coerced, key_path)
+        kwargs[name] = coerced
+    try:
+        return cls(**kwargs)
+    except ConfigError:
+        raise
+    except (ValueError, TypeError) as error:
+        raise ConfigError(f"{path or '<top>'}: {error}") from None
+
+
+def to_dict(obj: Any) -> Any:
+    """A dataclass tree as plain YAML-ready values (tuples become lists)."""
+    if dataclasses.is_dataclass(obj):
+        return {f.name: to_dict(getattr(obj, f.name)) for f in dataclasses.fields(obj) if f.init}
+    if isinstance(obj, (list, tuple)):
+        return [to_dict(v) for v in obj]
+    if isinstance(obj, dict):
+        return {k: to_dict(v) for k, v in obj.items()}
+    return obj
+
+
+def load_yaml(path: str | Path) -> dict[str, Any]:
+    """Read a YAML mapping; a missing file or bad YAML is a one-line ConfigError."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"{path}: no such file")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as error:
+        mark = getattr(error, "problem_mark", None)
+        where = f" (line {mark.line + 1})" if mark is not None else ""
+        raise ConfigError(f"{path}: not valid YAML{where}") from None
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: expected a mapping at the top level")
+    return data
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """`a.b=value` -> ("a.b", value parsed as YAML)."""
+    key, sep, raw = text.partition("=")
+    if not sep or not key.strip():
+        raise ConfigError(f"--set {text!r}: expected KEY.PATH=VALUE")
+    try:
+        value = yaml.safe_load(raw) if raw.strip() else ""
+    except yaml.YAMLError:
+        raise ConfigError(f"--set {key}: value {raw!r} is not valid YAML") from None
+    return key.strip(), value
+
+
+def with_overrides(data: Mapping[str, Any], overrides: Sequence[str] = ()) -> dict[str, Any]:
+    """A copy of `data` with each `--set KEY.PATH=VALUE` of `overrides` applied, in order."""
+    out = _copy(dict(data))
+    for text in overrides:
+        key, value = parse_override(text)
+        out = set_path(out, key, value)
+    return out
+
+
+def load_config(cls: type[T], path: str | Path | None, overrides: Sequence[str] = ()) -> T:
+    """Build `cls` from a YAML file (or none: all defaults) with `--set` overrides applied."""
+    return build(cls, with_overrides(load_yaml(path) if path is not None else {}, overrides))
+
+
+def set_path(data: dict[str, Any], dotted: str, value: Any) -> dict[str, Any]:
+    """A copy of the nested mapping `data` with `dotted` (a.b.c) set to value."""
+    out = _copy(data)
+    node = out
+    parts = dotted.split(".")
+    for i, part in enumerate(parts[:-1]):
+        child = node.get(part)
+        if child is None:
+            child = node[part] = {}
+        elif not isinstance(child, dict):
+            raise ConfigError(f"{'.'.join(parts[: i + 1])}: is not a mapping, cannot set {dotted}")
+        node = child
+    node[parts[-1]] = value
+    return out
+
+
+def get_path(data: Mapping[str, Any], dotted: str) -> Any:
+    node: Any = data
+    for part in dotted.split("."):
+        node = node[part]
+    return node

@@ -1,0 +1,1 @@
+"""One run: its configuration, scene, step loop and what it writes."""

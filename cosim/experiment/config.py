@@ -1,0 +1,148 @@
+"""The run configuration: every key, its default, unit and reason, in one tree of dataclasses.
+
+Experiment YAML files hold only what differs from these defaults. `load_run_config` reads a file,
+applies `--set key.path=value` overrides, and builds a frozen `RunConfig`; any error is a one-line
+`ConfigError` naming the key path (see cosim.config.io).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+from cosim.config.io import build, load_yaml, param, with_overrides
+from cosim.controller.a1a8 import A1A8Params
+from cosim.controller.autopilot import AutopilotParams
+from cosim.controller.deepdriving import DeepDrivingParams
+from cosim.controller.registry import DriverKind
+from cosim.sensing.affordance import IndicatorNoise
+from cosim.sensing.opponents import OPPONENTS_RANGE_M, SensorNoise
+from cosim.sim.vehicle import CarParams
+
+DEFAULT_MIX = {"normal": 0.5, "aggressive": 0.2, "slow": 0.1, "zigzag": 0.2}
+
+
+@dataclass(frozen=True)
+class AgentsConfig:
+    count: int = param(20, "background cars SUMO drives (the paper: 20)", min=0)
+    behaviours: dict[str, float] = param(
+        DEFAULT_MIX, "share of each behaviour profile among the Agents (normalised to 1)"
+    )
+    profiles: dict[str, dict[str, Any]] = param(
+        {}, "extra or replacing profiles: name -> SUMO vType attributes (see behaviours.yaml)"
+    )
+    min_gap_m: float = param(
+        12.0, "m, bumper-to-bumper gap between Agents in one lane at the start", min=0.5
+    )
+    clear_behind_m: float = param(
+        40.0, "m, no Agent starts this close behind the Host: it starts slower", min=0
+    )
+    clear_ahead_m: float = param(40.0, "m, no Agent starts this close ahead of the Host", min=0)
+    lead_gap_m: float | None = param(
+        None, "m; when set, the first Agent starts this far ahead of the Host, in its lane", min=1
+    )
+
+
+@dataclass(frozen=True)
+class HostConfig:
+    max_speed_kmh: float = param(74.0, "km/h, the Host's speed cap (the paper: 74)", min=1)
+    start_s_m: float = param(0.0, "m along the route where the Host's centre starts", min=0)
+    start_lane: int = param(
+        -1, "SUMO lane index to start in (0 = rightmost); -1 = the middle lane, -2 = the leftmost"
+    )
+    start_speed_kmh: float = param(40.0, "km/h at the start", min=0)
+    car: CarParams = param(CarParams(), "the Host's car model (cosim.sim.vehicle)")
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    kind: DriverKind = param(
+        "a1a8", "who drives the Host: the paper's A1-A8, DeepDriving, or the ground-truth autopilot"
+    )
+    autopilot: AutopilotParams = param(AutopilotParams(), "the ground-truth driver")
+    a1a8: A1A8Params = param(A1A8Params(), "the paper's controller (cosim.controller.a1a8)")
+    deepdriving: DeepDrivingParams = param(
+        DeepDrivingParams(), "Chen et al.'s controller (cosim.controller.deepdriving)"
+    )
+
+    @property
+    def params(self) -> object:
+        """The parameters of the chosen driver (the section named by `kind`)."""
+        return getattr(self, self.kind)
+
+
+@dataclass(frozen=True)
+class PerceptionConfig:
+    kind: Literal["oracle", "cnn"] = param(
+        "oracle", "where the Host's indicators come from: ground truth, or a trained CNN"
+    )
+    noise: IndicatorNoise = param(
+        IndicatorNoise(), "Gaussian std per indicator added to the oracle's (physical units)"
+    )
+    checkpoint: str | None = param(None, "the CNN's checkpoint file (kind: cnn)")
+    rate_hz: float = param(
+        15.0, "Hz, new indicators this often, held in between (paper: CNN ~15 Hz)", min=0.1
+    )
+
+
+@dataclass(frozen=True)
+class SensorsConfig:
+    range_m: float = param(
+        OPPONENTS_RANGE_M, "m along the road, the opponents sensor's range (paper: 60)", min=0
+    )
+    noise: SensorNoise = param(SensorNoise(), "Gaussian std per opponents reading (0: exact)")
+
+
+@dataclass(frozen=True)
+class SumoConfig:
+    lateral_resolution_m: float = param(
+        0.8,
+        "m, SUMO sublane width; > 0 enables the sublane model (lcSigma zigzag, lateral gaps)",
+        min=0,
+    )
+
+
+@dataclass(frozen=True)
+class OutputConfig:
+    trajectories: bool = param(False, "write trajectories.csv.gz (every car, every step)")
+    plot: bool = param(True, "write run.png: the Host's speed and lateral position along the lap")
+    video: bool = param(False, "write camera.mp4 (camera, bird's-eye view and indicator bars)")
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    network: str = param("test", "a shipped track name or a path to any SUMO .net.xml")
+    route: tuple[str, ...] = param(
+        (), "the Host's route as an edge list; empty = a closed loop found in the network"
+    )
+    laps: float = param(1.0, "laps of the loop (fractions allowed) before the run ends", min=0)
+    duration_s: float | None = param(
+        None, "s of simulated time; when set it ends the run instead of laps", min=0
+    )
+    step_s: float = param(
+        1 / 30, "s per SUMO step (TORCS image rate in the paper: 30 Hz)", min=1e-3
+    )
+    seed: int = param(0, "seeds SUMO, the agents' placement and every random choice", min=0)
+    agents: AgentsConfig = param(AgentsConfig(), "the background traffic")
+    host: HostConfig = param(HostConfig(), "the externally driven car")
+    controller: ControllerConfig = param(ControllerConfig(), "the Host's driver")
+    perception: PerceptionConfig = param(PerceptionConfig(), "the Host's indicators")
+    sensors: SensorsConfig = param(SensorsConfig(), "the Host's opponents sensor")
+    sumo: SumoConfig = param(SumoConfig(), "SUMO options beyond the fixed ones")
+    output: OutputConfig = param(OutputConfig(), "what a run writes besides metrics.json")
+
+
+def load_run_config(
+    path: str | Path | None, overrides: tuple[str, ...] | list[str] = ()
+) -> RunConfig:
+    """Read an experiment YAML (or none: all defaults), apply `a.b=value` overrides, build."""
+    data = load_yaml(path) if path is not None else {}
+    return config_from_dict(data, overrides)
+
+
+def config_from_dict(
+    data: dict[str, Any], overrides: tuple[str, ...] | list[str] = ()
+) -> RunConfig:
+    """A RunConfig from a plain mapping (an experiment file's content) and `--set` overrides."""
+    return build(RunConfig, with_overrides(data, overrides))

@@ -1,0 +1,151 @@
+"""What a run writes: metrics.json, collisions.csv, config.yaml, trajectories, the run plot.
+
+Output folders are written atomically (cosim.atomic.atomic_output): a crash or a kill never
+leaves a half-written result where a finished one is expected.
+"""
+
+from __future__ import annotations
+
+import csv
+import gzip
+import io
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from cosim.atomic import write_json
+from cosim.config.io import to_dict
+from cosim.sensing.affordance import GroundTruth
+from cosim.sim.state import HostCommand, Snapshot
+from cosim.units import KMH_PER_MPS
+
+COLLISION_COLUMNS = ("t_s", "a", "b", "kind", "rel_speed_mps", "source", "damage")
+TRAJECTORY_COLUMNS = ("t_s", "id", "x_m", "y_m", "yaw_rad", "speed_mps", "length_m", "width_m")
+
+
+def count_lane_changes(road, rows: np.ndarray, step_s: float, settle_s: float = 1.0) -> int:
+    """Changes of the lane the Host's centre is in, ignoring visits shorter than settle_s."""
+    if len(rows) == 0:
+        return 0
+    lanes = road.lane_of(rows[:, 1], rows[:, 2])
+    settle = max(1, int(round(settle_s / step_s)))
+    changes, current, run_lane, run_len = 0, int(lanes[0]), int(lanes[0]), 0
+    for lane in lanes.tolist():
+        run_len = run_len + 1 if lane == run_lane else 1
+        run_lane = lane
+        if run_len == settle and lane != current and lane >= 0:
+            changes += current >= 0
+            current = lane
+    return changes
+
+
+class Recorder:
+    """Accumulates one run's per-step data and writes it out at the end."""
+
+    def __init__(self, folder: Path, config, road) -> None:
+        self.folder = folder
+        self.config = config
+        self.road = road
+        self.contacts = []
+        self.host_rows: list[tuple] = []  # t, s, d, speed, steer, accel, brake, lane
+        self._traj = None
+        if config.output.trajectories:
+            # mtime=0: the same run gives byte-identical files. Open for the whole run.
+            raw = gzip.GzipFile(folder / "trajectories.csv.gz", "wb", mtime=0)
+            self._traj_file = io.TextIOWrapper(raw, newline="")
+            self._traj = csv.writer(self._traj_file)
+            self._traj.writerow(TRAJECTORY_COLUMNS)
+        (folder / "config.yaml").write_text(yaml.safe_dump(to_dict(config), sort_keys=False))
+
+    def path(self, name: str) -> Path:
+        return self.folder / name
+
+    def record(self, snap: Snapshot, truth: GroundTruth, car, command: HostCommand) -> None:
+        host = snap.host
+        if host is not None:
+            self.host_rows.append(
+                (
+                    snap.t_s,
+                    host.s_m,
+                    host.d_m,
+                    host.speed_mps,
+                    command.steer,
+                    command.accel,
+                    command.brake,
+                    host.lane_index,
+                )
+            )
+        self.contacts.extend(snap.collisions)
+        if self._traj is not None:
+            cars = snap.agents if host is None else (host, *snap.agents)
+            for c in cars:
+                self._traj.writerow(
+                    (
+                        f"{snap.t_s:.4f}",
+                        c.id,
+                        f"{c.x_m:.3f}",
+                        f"{c.y_m:.3f}",
+                        f"{c.yaw_rad:.5f}",
+                        f"{c.speed_mps:.3f}",
+                        c.length_m,
+                        c.width_m,
+                    )
+                )
+
+    def finish(self, status: str, error: str | None, summary: dict, wall_s: float, scene) -> dict:
+        if self._traj is not None:
+            self._traj_file.close()
+        with open(self.folder / "collisions.csv", "w", newline="") as f:
+            writer = csv.writer(f)
+            writer.writerow(COLLISION_COLUMNS)
+            for c in self.contacts:
+                writer.writerow(
+                    (f"{c.t_s:.4f}", c.a, c.b, c.kind, f"{c.rel_speed_mps:.3f}", c.source, c.damage)
+                )
+        metrics = self._metrics(status, error, summary, wall_s, scene)
+        write_json(self.folder / "metrics.json", metrics)
+        if self.config.output.plot and self.host_rows:
+            from cosim.experiment.plot import plot_run
+
+            rows = np.array(self.host_rows)
+            plot_run(self.folder / "run.png", rows, self.road, self.contacts, metrics)
+        return metrics
+
+    def _metrics(self, status, error, summary, wall_s, scene) -> dict:
+        cfg = self.config
+        rows = np.array(self.host_rows) if self.host_rows else np.zeros((0, 8))
+        host_contacts = [c for c in self.contacts if "host" in (c.a, c.b)]
+        damage_host = sum(c.damage for c in host_contacts)
+        # Each contact's points go to both cars: an Agent-Agent contact counts for two Agents.
+        damage_agents = sum(c.damage * ((c.a != "host") + (c.b != "host")) for c in self.contacts)
+        steps = max(len(rows) - 1, 0)
+        speeds = rows[:, 3] if len(rows) else np.zeros(1)
+        out = {
+            "status": status,
+            **({"error": error} if error else {}),
+            "network": cfg.network,
+            "route": list(scene.road.edges),
+            "seed": cfg.seed,
+            "agents": len(scene.agents),
+            "controller": cfg.controller.kind,
+            "sim_time_s": float(rows[-1, 0]) if len(rows) else 0.0,
+            "laps": summary.get("laps", 0.0),
+            "host_distance_m": summary.get("host_distance_m", 0.0),
+            "mean_speed_kmh": float(speeds.mean() * KMH_PER_MPS),
+            "max_speed_kmh": float(speeds.max() * KMH_PER_MPS),
+            "collisions": {
+                "total": len(self.contacts),
+                "host": len(host_contacts),
+                "agents_only": len(self.contacts) - len(host_contacts),
+            },
+            "damage": {"host": damage_host, "agents": damage_agents},
+            "lane_changes": count_lane_changes(self.road, rows, cfg.step_s),
+            "perception": cfg.perception.kind,
+            "dmae": summary.get("dmae", {}),
+            "max_speed_cap_kmh": cfg.host.max_speed_kmh,
+            "end_reason": summary.get("end_reason", "error"),
+            "wall_time_s": wall_s,
+            "steps_per_s": steps / wall_s if wall_s > 0 else 0.0,
+        }
+        return out

@@ -1,0 +1,124 @@
+"""A run's scene: the network, route, Agents, Host start and checkpoint, checked before SUMO.
+
+`prepare` turns a RunConfig into a Scene or raises a one-line error (ConfigError, RouteError,
+TrafficError) naming what is wrong; nothing is written and SUMO is not started before that.
+`open_bridge` starts nothing either: it configures the SUMO session for the scene.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from cosim.bridge import Bridge, HostSpec
+from cosim.config.io import ConfigError
+from cosim.controller.registry import DRIVERS
+from cosim.experiment.config import RunConfig
+from cosim.paths import REPO_ROOT
+from cosim.road.build import road_from_net
+from cosim.road.net import RouteError, resolve_network
+from cosim.road.road import Road
+from cosim.sim import vehicle
+from cosim.sim.traffic import AgentPlacement, assign_profiles, load_profiles, place_agents
+from cosim.units import KMH_PER_MPS
+
+MIN_MEAN_SPEED_MPS = 3.0  # a run longer than laps at this speed has stalled: stop it
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Everything a run needs, built and validated before SUMO starts."""
+
+    config: RunConfig
+    net_path: Path
+    road: Road
+    profiles: dict[str, dict[str, str]]
+    host: HostSpec
+    agents: list[AgentPlacement]
+    horizon_s: float
+    target_distance_m: float  # the Host's distance along the route that ends the run
+
+
+def prepare(cfg: RunConfig) -> Scene:
+    """Resolve the network and route, the agents and the Host's start; raise on bad input."""
+    try:
+        net_path = resolve_network(cfg.network)
+    except RouteError as error:
+        raise RouteError(f"network: {error}") from None
+    road = road_from_net(net_path, cfg.route)
+    profiles = load_profiles(cfg.agents.profiles)
+    names = assign_profiles(cfg.agents.count, cfg.agents.behaviours, profiles, cfg.seed)
+    start_s = float(road.wrap(cfg.host.start_s_m))
+    lanes = int(road.lane_count[int(road.index(start_s))])
+    lane = {-1: lanes // 2, -2: lanes - 1}.get(cfg.host.start_lane, cfg.host.start_lane)
+    if not 0 <= lane < lanes:
+        raise ConfigError(f"host.start_lane: {lane} is not a lane here (0..{lanes - 1})")
+    car = cfg.host.car
+    host = HostSpec(car.length_m, car.width_m, start_s, lane)
+    lead = []
+    if cfg.agents.lead_gap_m is not None and names:
+        # A lead car in the Host's lane (data collection's "follow a slow car" scenario).
+        lead_s = float(road.wrap(start_s + cfg.agents.lead_gap_m))
+        lead = [AgentPlacement("agent0", names.pop(0), lead_s, lane)]
+    agents = place_agents(
+        road,
+        names,
+        profiles,
+        host_s_m=start_s,
+        min_gap_m=cfg.agents.min_gap_m,
+        clear_behind_m=cfg.agents.clear_behind_m,
+        clear_ahead_m=max(cfg.agents.clear_ahead_m, (cfg.agents.lead_gap_m or 0.0) + 20.0),
+        seed=cfg.seed,
+    )
+    if lead:
+        agents = lead + [replace(a, id=f"agent{k + 1}") for k, a in enumerate(agents)]
+    if road.closed:
+        target = cfg.laps * road.length_m
+    else:
+        target = min(cfg.laps * road.length_m, road.length_m - start_s - car.length_m)
+    if cfg.perception.kind == "cnn":
+        from cosim.perception.cnn import check_compatible  # loads torch: only for a CNN
+
+        reads = DRIVERS[cfg.controller.kind].reads
+        check_compatible(resolve_checkpoint(cfg.perception.checkpoint), reads)
+    stall_s = target / MIN_MEAN_SPEED_MPS + 30.0
+    horizon = cfg.duration_s if cfg.duration_s is not None else stall_s
+    return Scene(cfg, net_path, road, profiles, host, agents, horizon, target)
+
+
+def resolve_checkpoint(path: str | None) -> Path:
+    """A checkpoint path as given, or else relative to the repository (`models/compact.pt`)."""
+    if path is None:
+        raise ConfigError("perception.checkpoint: required with perception.kind cnn")
+    for candidate in (Path(path), REPO_ROOT / path):
+        if candidate.is_file():
+            return candidate
+    raise ConfigError(f"perception.checkpoint: {path}: no such file")
+
+
+def open_bridge(scene: Scene, log_path: str | Path | None = None, **overrides) -> Bridge:
+    """The SUMO session of the scene (not started); `overrides` replace Bridge keywords (the
+    benchmarks' horizon_s, lateral_resolution_m)."""
+    cfg = scene.config
+    options = dict(
+        step_s=cfg.step_s,
+        seed=cfg.seed,
+        agents=scene.agents,
+        profiles=scene.profiles,
+        host=scene.host,
+        horizon_s=scene.horizon_s,
+        lateral_resolution_m=cfg.sumo.lateral_resolution_m,
+        log_path=log_path,
+    )
+    return Bridge(scene.net_path, scene.road, **(options | overrides))
+
+
+def initial_car(scene: Scene) -> vehicle.CarState:
+    """The Host's car in its start lane, heading along the road, at its start speed."""
+    road, host, cfg = scene.road, scene.host, scene.config
+    offsets, _ = road.lanes_at(host.s_m)
+    x, y = road.point(host.s_m, float(offsets[host.lane_index]))
+    yaw = float(road.tangent_yaw(host.s_m))
+    return vehicle.initial_state(
+        cfg.host.car, float(x), float(y), yaw, cfg.host.start_speed_kmh / KMH_PER_MPS
+    )

@@ -1,0 +1,1 @@
+"""Offline perception: dataset files, training, static evaluation (sMAE)."""

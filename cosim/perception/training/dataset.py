@@ -1,0 +1,146 @@
+"""A camera dataset folder (cosim.perception.training.store) as a memory-mapped torch Dataset.
+
+Channel statistics, the train/validation split, the batch order of each iteration, and the
+Dataset itself (frames normalised by cosim.perception.inputs.Normaliser). The folder layout,
+the writer and the readers are cosim.perception.training.store.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from torch.utils.data import Dataset, Sampler
+
+from cosim.perception.inputs import Normaliser
+from cosim.perception.targets import encode
+from cosim.perception.training.store import read_labels, read_manifest
+
+
+def channel_stats(
+    root: str | os.PathLike[str], max_frames: int = 2000, seed: int = 0
+) -> tuple[list[float], list[float]]:
+    """Per-channel (mean, std) of the pixels on the 0..1 scale over up to max_frames frames."""
+    manifest = read_manifest(root)
+    rng = np.random.default_rng(seed)
+    total = np.zeros(3)
+    total_sq = np.zeros(3)
+    n = 0
+    for s in manifest["shards"]:
+        frames = np.load(Path(root) / s["file"], mmap_mode="r")
+        take = max(1, round(max_frames * s["count"] / max(1, manifest["count"])))
+        idx = np.sort(rng.choice(s["count"], size=min(take, s["count"]), replace=False))
+        for chunk in np.array_split(idx, max(1, len(idx) // 64)):  # bounded memory
+            x = np.asarray(frames[chunk], dtype=np.float32) / 255.0
+            total += x.sum(axis=(0, 1, 2), dtype=np.float64)
+            total_sq += (x * x).sum(axis=(0, 1, 2), dtype=np.float64)
+            n += x.shape[0] * x.shape[1] * x.shape[2]
+    mean = total / n
+    std = np.sqrt(np.maximum(total_sq / n - mean * mean, 1e-12))
+    return mean.tolist(), std.tolist()
+
+
+def split_indices(
+    n: int, val_fraction: float, seed: int = 0, block: int = 256
+) -> tuple[np.ndarray, np.ndarray]:
+    """(train, val) frame indices; whole blocks of consecutive frames go to validation, since
+    neighbouring frames are near-duplicates and a per-frame split would leak."""
+    if val_fraction <= 0.0:
+        return np.arange(n), np.arange(0)
+    block = max(1, min(block, n // 10))  # small datasets still get several blocks
+    blocks = np.arange(0, n, block)
+    rng = np.random.default_rng(seed)
+    n_val = max(1, round(len(blocks) * val_fraction))
+    val_blocks = set(rng.choice(len(blocks), size=min(n_val, len(blocks) - 1), replace=False))
+    is_val = np.zeros(n, dtype=bool)
+    for b in val_blocks:
+        is_val[blocks[b] : blocks[b] + block] = True
+    return np.flatnonzero(~is_val), np.flatnonzero(is_val)
+
+
+class IterationBatches(Sampler[list[int]]):
+    """Batches for iterations start..stop-1; epoch e is randperm(seed + e), so the batch of an
+    iteration does not depend on where a run was interrupted."""
+
+    def __init__(self, n: int, batch_size: int, seed: int, start: int, stop: int) -> None:
+        self.n, self.batch_size, self.seed, self.start, self.stop = n, batch_size, seed, start, stop
+
+    def __len__(self) -> int:
+        return max(0, self.stop - self.start)
+
+    def __iter__(self) -> Iterator[list[int]]:
+        epoch, perm = -1, None
+        for it in range(self.start, self.stop):
+            batch = []
+            for pos in range(it * self.batch_size, (it + 1) * self.batch_size):
+                e, j = divmod(pos, self.n)
+                if e != epoch:
+                    g = torch.Generator().manual_seed(self.seed + e)
+                    epoch, perm = e, torch.randperm(self.n, generator=g).tolist()
+                batch.append(perm[j])
+            yield batch
+
+
+class FrameDataset(Dataset):
+    """(image 3×h×w float32 normalised, target (14,) float32) pairs from a dataset folder.
+
+    Shards are memory-mapped lazily in each process (DataLoader workers included). `indices`
+    selects a subset; `labels` holds the physical labels of that subset.
+    """
+
+    def __init__(
+        self,
+        root: str | os.PathLike[str],
+        indicator_set: str,
+        *,
+        input_size: Sequence[int] | None = None,
+        mean: Sequence[float] = (0.0, 0.0, 0.0),
+        std: Sequence[float] = (1.0, 1.0, 1.0),
+        indices: Sequence[int] | np.ndarray | None = None,
+    ) -> None:
+        self.root = Path(root)
+        self.manifest = read_manifest(self.root)
+        want = (self.manifest["height"], self.manifest["width"], 3)
+        for s in self.manifest["shards"]:
+            path = self.root / s["file"]
+            try:
+                shard = np.load(path, mmap_mode="r")
+            except (OSError, ValueError) as e:
+                raise ValueError(f"{path}: shard unreadable ({type(e).__name__}: {e})") from None
+            if shard.dtype != np.uint8 or shard.shape != (s["count"], *want):
+                raise ValueError(
+                    f"{path}: {shard.dtype} {shard.shape}, manifest says "
+                    f"uint8 {(s['count'], *want)}"
+                )
+        table = read_labels(self.root)
+        self.indices = np.arange(self.manifest["count"]) if indices is None else np.asarray(indices)
+        self.shard = table["shard"][self.indices]
+        self.index = table["index"][self.indices]
+        self.labels = {k: v[self.indices] for k, v in table.items()}
+        self.targets = encode(self.labels, indicator_set)
+        self.input_size = tuple(input_size or (self.manifest["height"], self.manifest["width"]))
+        self.normaliser = Normaliser(self.input_size, mean, std)
+        self._shards: list[np.ndarray] | None = None
+
+    def __len__(self) -> int:
+        return len(self.indices)
+
+    def frame(self, i: int) -> np.ndarray:
+        """The stored uint8 H×W×3 BGR frame of item i (a read-only memory-mapped view)."""
+        if self._shards is None:
+            self._shards = [
+                np.load(self.root / s["file"], mmap_mode="r") for s in self.manifest["shards"]
+            ]
+        return self._shards[self.shard[i]][self.index[i]]
+
+    def __getitem__(self, i: int) -> tuple[torch.Tensor, torch.Tensor]:
+        image = self.normaliser.chw(self.frame(i))
+        return torch.from_numpy(image), torch.from_numpy(self.targets[i])
+
+    def __getstate__(self) -> dict[str, Any]:
+        # Memory maps are reopened in the worker instead of being pickled (copied) into it.
+        return {**self.__dict__, "_shards": None}

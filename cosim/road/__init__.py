@@ -1,0 +1,1 @@
+"""The Host's route as one carriageway: SUMO nets and routes, building a Road, its queries."""

@@ -1,0 +1,254 @@
+"""The Host's route as one carriageway: centreline, lanes, Frenet (s, d) and curvature.
+
+A `Road` is a polyline resampled at a uniform spacing `ds_m` along the carriageway centreline
+(the middle between the outer border of the rightmost lane and that of the leftmost lane), with
+per-sample lane layout read from the network: lane count, lane centre offsets and widths. Frames:
+s is arc length along the centreline from the route's start, d is the signed lateral offset,
+positive to the LEFT of the driving direction; lane index 0 is SUMO's rightmost lane. Everything
+here is numpy on precomputed arrays, so projections cost microseconds per call.
+The arrays are built (resampled, smoothed, read from a SUMO net) in cosim.road.build.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+TAPER_M = 60.0  # m over which the reference line follows a change of the carriageway's middle
+# m; a lane centre that stays this close to its mid-edge offset is parallel to the reference
+# line (the 2-7 mm seen on the shipped loops are the chords of SUMO's lane shapes on bends).
+LANE_CENTRE_TOLERANCE_M = 0.02
+HEADING_WINDOW_M = 20.0  # m, the tangent heading is averaged over this length
+CURVATURE_WINDOW_M = 25.0  # m, curvature is averaged over this length
+
+
+@dataclass(frozen=True, eq=False)
+class LaneRef:
+    """Where a SUMO lane lies on the Road: s = s0_m + lane_pos * scale; d = the lane centre's
+    offset + lateral, the centre being offset_m, or `centres` at s where it moves."""
+
+    s0_m: float
+    scale: float
+    offset_m: float  # the lane centre's d at the middle of its edge
+    index: int = -1  # column of lane_offsets_m that follows this lane along s (-1: none)
+    length_m: float = math.inf  # SUMO's length of the lane
+    # lane_offsets_m[:, index] as a list (shared with the Road) where the lane's centre moves
+    # along its edge by more than LANE_CENTRE_TOLERANCE_M: beside a taper (a lane added or
+    # dropped) or a change of lane width. None elsewhere: the lane is parallel to the reference
+    # line and offset_m holds along its whole edge.
+    centres: list[float] | None = None
+    ds_m: float = 1.0  # the Road's sample spacing (for `centres`)
+    loop_m: float = 0.0  # the Road's length on a loop (s wraps there); 0 on an open route
+
+    @property
+    def moves(self) -> bool:
+        return self.centres is not None
+
+    def to_sd(self, lane_pos_m: float, lateral_m: float) -> tuple[float, float]:
+        """(s, d) of a position on this lane: lane_pos_m along it, lateral_m from its centre
+        (+ left). The one SUMO -> road conversion (Road.sumo_to_sd looks the lane up)."""
+        s = self.s0_m + lane_pos_m * self.scale
+        if self.loop_m:
+            s %= self.loop_m
+        if self.centres is not None:  # the centre where the car is, not at mid-edge
+            centre = self.centres[min(int(s / self.ds_m), len(self.centres) - 1)]
+            if centre == centre:  # not NaN
+                return s, centre + lateral_m
+        return s, self.offset_m + lateral_m
+
+
+@dataclass(frozen=True, eq=False)
+class Road:
+    xy: np.ndarray  # (N, 2) centreline samples, metres, network frame
+    ds_m: float  # uniform sample spacing along the centreline
+    closed: bool  # a loop: s wraps at length_m
+    length_m: float
+    yaw_rad: np.ndarray  # (N,) tangent heading, counter-clockwise from +x
+    curvature_per_m: np.ndarray  # (N,) signed, positive = bending left, smoothed over ~10 m
+    lane_count: np.ndarray  # (N,) int
+    lane_offsets_m: np.ndarray  # (N, max_lanes) lane centre d, index 0 = rightmost, NaN = absent
+    lane_widths_m: np.ndarray  # (N, max_lanes), NaN = absent
+    left_border_m: np.ndarray  # (N,) d of the carriageway's left edge (> 0)
+    right_border_m: np.ndarray  # (N,) d of the carriageway's right edge (< 0)
+    edges: tuple[str, ...] = ()  # the route's edge ids, in order
+    edge_s0_m: tuple[float, ...] = ()  # s at the start of each route edge
+    lanes: dict[str, LaneRef] | None = None  # SUMO lane id -> placement (incl. internal lanes)
+    name: str = ""
+
+    # ------------------------------------------------------------------ queries
+    def wrap(self, s: np.ndarray | float) -> np.ndarray | float:
+        """s folded into [0, length) on a loop; clipped to [0, length] on an open route."""
+        if isinstance(s, (float, int)):  # scalar fast path: plain Python is ~20x faster
+            return s % self.length_m if self.closed else min(max(s, 0.0), self.length_m)
+        if self.closed:
+            return np.mod(s, self.length_m)
+        return np.clip(s, 0.0, self.length_m)
+
+    def ds_between(self, s_from: np.ndarray | float, s_to: np.ndarray | float):
+        """Signed distance along the road from s_from to s_to (shortest way round on a loop)."""
+        if isinstance(s_from, (float, int)) and isinstance(s_to, (float, int)):
+            delta = s_to - s_from
+            if self.closed:
+                half = self.length_m / 2
+                delta = (delta + half) % self.length_m - half
+            return delta
+        delta = np.asarray(s_to) - np.asarray(s_from)
+        if self.closed:
+            half = self.length_m / 2
+            delta = np.mod(delta + half, self.length_m) - half
+        return delta
+
+    def index(self, s: np.ndarray | float) -> np.ndarray:
+        """Sample index at or below s."""
+        if isinstance(s, (float, int)):
+            return min(max(int(self.wrap(s) // self.ds_m), 0), len(self.xy) - 1)
+        i = np.floor(np.asarray(self.wrap(s)) / self.ds_m).astype(np.int64)
+        return np.clip(i, 0, len(self.xy) - 1)
+
+    def point(self, s, d=0.0) -> np.ndarray:
+        """Network (x, y) of road coordinates (s, d), linearly interpolated; shape (..., 2)."""
+        s = np.asarray(self.wrap(s), dtype=float)
+        n = len(self.xy)
+        f = s / self.ds_m
+        i0 = np.clip(np.floor(f).astype(np.int64), 0, n - 1)
+        i1 = (i0 + 1) % n if self.closed else np.minimum(i0 + 1, n - 1)
+        t = (f - i0)[..., None]
+        base = self.xy[i0] * (1 - t) + self.xy[i1] * t
+        # The normal turns with the heading between samples (unit vectors interpolated).
+        c = np.cos(self.yaw_rad[i0]) * (1 - t[..., 0]) + np.cos(self.yaw_rad[i1]) * t[..., 0]
+        sn = np.sin(self.yaw_rad[i0]) * (1 - t[..., 0]) + np.sin(self.yaw_rad[i1]) * t[..., 0]
+        norm = np.hypot(c, sn)
+        normal = np.stack([-sn / norm, c / norm], axis=-1)
+        return base + normal * np.asarray(d, dtype=float)[..., None]
+
+    def tangent_yaw(self, s) -> np.ndarray:
+        return self.yaw_rad[self.index(s)]
+
+    def curvature(self, s) -> np.ndarray:
+        return self.curvature_per_m[self.index(s)]
+
+    def max_curvature_ahead(self, s: float, horizon_m: float) -> float:
+        """Largest |curvature| (1/m) over [s, s + horizon_m]: what a driver must slow for."""
+        i0 = int(self.index(s))
+        k = max(1, int(horizon_m / self.ds_m))
+        idx = np.arange(i0, i0 + k)
+        idx = idx % len(self.xy) if self.closed else idx[idx < len(self.xy)]
+        return float(np.abs(self.curvature_per_m[idx]).max())
+
+    def lanes_at(self, s: float) -> tuple[np.ndarray, np.ndarray]:
+        """(centre offsets, widths) of the lanes present at s, rightmost first."""
+        i = int(self.index(s))
+        count = int(self.lane_count[i])
+        return self.lane_offsets_m[i, :count], self.lane_widths_m[i, :count]
+
+    def lane_of(self, s, d) -> np.ndarray:
+        """SUMO lane index (0 = rightmost) containing lateral offset d at s; -1 off the road."""
+        i = self.index(s)
+        d = np.asarray(d, dtype=float)
+        offsets = self.lane_offsets_m[i]
+        widths = self.lane_widths_m[i]
+        inside = np.abs(d[..., None] - offsets) <= widths / 2
+        lane = np.where(inside.any(axis=-1), inside.argmax(axis=-1), -1)
+        return lane
+
+    def project(self, x, y, s_hint=None, window_m: float = 40.0) -> tuple[np.ndarray, np.ndarray]:
+        """(s, d) of network points; searches +-window_m around s_hint when given, else all."""
+        px = np.atleast_1d(np.asarray(x, dtype=float))
+        py = np.atleast_1d(np.asarray(y, dtype=float))
+        n = len(self.xy)
+        if s_hint is None:
+            # Global search in chunks of points, nearest vertex first, then refine locally.
+            best = np.empty(len(px), dtype=np.int64)
+            for a in range(0, len(px), 64):
+                dx = self.xy[None, :, 0] - px[a : a + 64, None]
+                dy = self.xy[None, :, 1] - py[a : a + 64, None]
+                best[a : a + 64] = np.argmin(dx * dx + dy * dy, axis=1)
+            s_hint = best * self.ds_m
+            window_m = 3 * self.ds_m
+        hint = np.atleast_1d(np.asarray(s_hint, dtype=float))
+        k = int(window_m / self.ds_m) + 1
+        offsets = np.arange(-k, k + 1)
+        i0 = np.floor(hint / self.ds_m).astype(np.int64)[:, None] + offsets
+        if self.closed:
+            i0 %= n
+            i1 = (i0 + 1) % n
+        else:
+            i0 = np.clip(i0, 0, n - 2)
+            i1 = i0 + 1
+        ax, ay = self.xy[i0, 0], self.xy[i0, 1]
+        bx, by = self.xy[i1, 0], self.xy[i1, 1]
+        ex, ey = bx - ax, by - ay
+        seg2 = ex * ex + ey * ey
+        t = ((px[:, None] - ax) * ex + (py[:, None] - ay) * ey) / np.where(seg2 > 0, seg2, 1.0)
+        t = np.clip(t, 0.0, 1.0)
+        cx, cy = ax + t * ex - px[:, None], ay + t * ey - py[:, None]
+        dist2 = cx * cx + cy * cy
+        j = np.argmin(dist2, axis=1)
+        rows = np.arange(len(px))
+        seg_i, seg_t = i0[rows, j], t[rows, j]
+        s = self.wrap(seg_i * self.ds_m + seg_t * np.sqrt(seg2[rows, j]))
+        # d: signed by the cross product of the segment direction and the point offset.
+        cross = ex[rows, j] * (py - ay[rows, j]) - ey[rows, j] * (px - ax[rows, j])
+        d = np.sign(cross) * np.sqrt(dist2[rows, j])
+        return s, d
+
+    @functools.cached_property
+    def _xy_lists(self) -> tuple[list[float], list[float]]:
+        return self.xy[:, 0].tolist(), self.xy[:, 1].tolist()
+
+    def project_one(
+        self, x: float, y: float, s_hint: float, window: int = 3
+    ) -> tuple[float, float]:
+        """(s, d) of one point near s_hint, in plain Python (a few microseconds per call).
+
+        Searches `window` segments either side of the hint and walks on while the nearest
+        segment is at the window's edge, so a stale hint still converges.
+        """
+        xs, ys = self._xy_lists
+        n = len(xs)
+        centre = int(s_hint / self.ds_m)
+        for _ in range(64):
+            best = (math.inf, 0, 0.0, 0.0)
+            for i in range(centre - window, centre + window + 1):
+                if self.closed:
+                    i0, i1 = i % n, (i + 1) % n
+                elif 0 <= i < n - 1:
+                    i0, i1 = i, i + 1
+                else:
+                    continue
+                ax, ay = xs[i0], ys[i0]
+                ex, ey = xs[i1] - ax, ys[i1] - ay
+                seg2 = ex * ex + ey * ey or 1.0
+                t = min(1.0, max(0.0, ((x - ax) * ex + (y - ay) * ey) / seg2))
+                cx, cy = ax + t * ex - x, ay + t * ey - y
+                dist2 = cx * cx + cy * cy
+                if dist2 < best[0]:
+                    cross = ex * (y - ay) - ey * (x - ax)
+                    best = (dist2, i, t * math.sqrt(seg2), math.copysign(math.sqrt(dist2), cross))
+            offset = best[1] - centre
+            if abs(offset) < window or (not self.closed and best[1] in (0, n - 2)):
+                break
+            centre = best[1]
+        s = best[1] * self.ds_m + best[2]
+        return float(self.wrap(s)) if self.closed else s, best[3]
+
+    def sumo_to_sd(self, lane_id: str, lane_pos_m: float, lateral_m: float) -> tuple[float, float]:
+        """(s, d) of a SUMO lane position (lane_pos_m along the lane, lateral_m from its centre,
+        + left): LaneRef.to_sd of the lane; (nan, nan) for a lane off the route."""
+        ref = self.lanes.get(lane_id) if self.lanes else None
+        if ref is None:
+            return math.nan, math.nan
+        return ref.to_sd(lane_pos_m, lateral_m)
+
+    def sumo_position(self, s: float) -> tuple[str, float]:
+        """(route edge id, position along it in SUMO's metres) of road coordinate s."""
+        s = float(self.wrap(s))
+        k = int(np.searchsorted(np.asarray(self.edge_s0_m), s, side="right")) - 1
+        k = max(0, k)
+        edge = self.edges[k]
+        ref = self.lanes[f"{edge}_0"]
+        # s inside the junction gap after an edge maps to the edge's end.
+        return edge, min((s - self.edge_s0_m[k]) / ref.scale, ref.length_m - 0.1)

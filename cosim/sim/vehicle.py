@@ -1,0 +1,360 @@
+"""The Host's car: a dynamic bicycle model with four wheel speeds, engine, gearbox and brakes.
+
+Pure module (no SUMO, no I/O). Effectors as in TORCS (see cosim.sim.state.HostCommand). The car is
+REAR-wheel drive (open differential, equal torque to the two rear wheels). Body velocities are
+at the CoG in the body frame (x forward, y left); the state's pose is the geometric centre of the
+body rectangle. Tyres: combined-slip "magic formula" on normalised slips (longitudinal slip ratio
+/ slip_peak, tan(slip angle) / slip_angle_peak), so a locked or spinning wheel loses side grip.
+Low speed blends to the kinematic bicycle so the model is stable from 0 m/s.
+
+Cost (this machine, CPython 3.11, timeit min of 7x5000): step(dt_s=1/30) = 7 substeps of
+4.76 ms ~ 35 us (up to ~50 us with both cores busy); budget 60 us.
+"""
+
+from __future__ import annotations
+
+import math
+from bisect import bisect_right
+from dataclasses import dataclass
+
+from cosim.sim.state import HostCommand
+
+_RPM_PER_RADPS = 30.0 / math.pi
+_G_MPS2 = 9.81
+
+
+@dataclass(frozen=True, slots=True)
+class CarParams:
+    mass_kg: float = 1400.0  # mid-size saloon with driver
+    yaw_inertia_kgm2: float = 2300.0  # ~ m * (0.48 * wheelbase)^2, typical saloon
+    wheelbase_m: float = 2.70  # mid-size saloon
+    cog_to_front_axle_m: float = 1.22  # 55 % static load on the front axle
+    cog_height_m: float = 0.50  # saloon CoG; sets longitudinal load transfer
+    track_m: float = 1.55  # gives the yaw moment of unequal left/right wheel forces
+    length_m: float = 4.5  # body rectangle (matches the SUMO vType of the Host)
+    width_m: float = 1.8  # body rectangle
+    front_overhang_m: float = 0.90  # front bumper to front axle; equal overhangs
+    wheel_radius_m: float = 0.31  # 205/55 R16
+    wheel_inertia_kgm2: float = 1.2  # wheel + tyre + brake disc
+    driveline_inertia_kgm2: float = 1.0  # engine/gearbox, lumped per driven wheel, constant
+    mu: float = 1.0  # peak road-tyre friction coefficient, dry asphalt
+    slip_peak: float = 0.12  # slip ratio of peak longitudinal force
+    slip_angle_front_rad: float = 0.16  # slip angle of peak side force, front tyres (~9 deg)
+    slip_angle_rear_rad: float = 0.11  # rear stiffer: with front_side_grip ~1.5 deg/g understeer
+    front_side_grip: float = 0.90  # front side-force factor (friction ellipse): lumps front-biased
+    # roll stiffness and load-sensitive tyres, so the car ploughs (not spins) past the limit
+    tyre_shape: float = 1.5  # magic-formula C: locked/spinning wheel keeps ~0.78 mu
+    slip_min_speed_mps: float = 1.0  # floor of the slip denominator: finite slip at 0 m/s
+    kinematic_below_mps: float = 1.0  # purely kinematic bicycle below this speed
+    dynamic_above_mps: float = 3.0  # purely dynamic bicycle above this speed
+    steer_lock_rad: float = 0.366  # the paper's steer_Lock: road-wheel angle at steer = 1
+    steer_lag_s: float = 0.08  # first-order steering-rack lag: fast but not instantaneous
+    idle_rpm: float = 800.0  # engine idle
+    redline_rpm: float = 7000.0  # fuel cut above this
+    launch_rpm: float = 3000.0  # clutch-slip engine speed at full throttle from rest
+    # rpm knots of the full-throttle torque curve below (a 2-litre petrol engine)
+    torque_rpm: tuple[float, ...] = (800.0, 1500.0, 2500.0, 3500.0, 4500.0, 5500.0, 6500.0, 7000.0)
+    torque_nm: tuple[float, ...] = (125.0, 155.0, 185.0, 198.0, 200.0, 192.0, 170.0, 150.0)  # 2 l
+    friction_nm: float = 12.0  # engine drag torque at 0 rpm (engine braking)
+    friction_nm_per_rpm: float = 0.003  # engine drag growth with rpm
+    gear_ratios: tuple[float, ...] = (4.17, 2.34, 1.52, 1.14, 0.87, 0.69)  # ZF 6HP automatic
+    final_drive: float = 3.64  # differential ratio (BMW 3-series class)
+    driveline_efficiency: float = 0.90  # gearbox + differential losses under drive
+    upshift_rpm_light: float = 3000.0  # upshift rpm at accel = 0 (economy)
+    upshift_rpm_full: float = 6500.0  # upshift rpm at accel = 1 (just below redline)
+    downshift_rpm_light: float = 1500.0  # downshift rpm at accel <= 0.5
+    downshift_rpm_full: float = 2500.0  # downshift rpm at accel = 1 (kick-down)
+    shift_interval_s: float = 0.4  # minimum time between shifts: no hunting
+    brake_torque_max_nm: float = 6000.0  # all four wheels at brake = 1: enough to lock them
+    brake_front_share: float = 0.68  # front bias: rear stays below its grip at moderate brake
+    drag_area_m2: float = 0.66  # Cd 0.30 x frontal area 2.2 m^2
+    air_density_kgpm3: float = 1.2  # sea level
+    rolling_coeff: float = 0.012  # passenger tyre on asphalt
+    max_substep_s: float = 0.005  # substep ceiling: wheel update is semi-implicit, body explicit
+
+
+@dataclass(frozen=True, slots=True)
+class CarState:
+    x_m: float  # geometric centre of the body, world frame
+    y_m: float
+    yaw_rad: float  # counter-clockwise from +x, in (-pi, pi]
+    vx_mps: float  # body-frame velocity of the CoG, forward
+    vy_mps: float  # body-frame velocity of the CoG, left
+    yaw_rate_radps: float
+    omega_fl_radps: float  # wheel angular speeds: front-left, front-right, rear-left, rear-right
+    omega_fr_radps: float
+    omega_rl_radps: float
+    omega_rr_radps: float
+    gear: int  # 1..len(gear_ratios)
+    engine_rpm: float
+    steer_rad: float  # actual road-wheel angle (after the rack lag), positive left
+    ax_mps2: float  # last (tyre + drag force) / mass along body x: drives the load transfer
+    since_shift_s: float  # time since the last gearshift
+    wheel_radius_m: float  # copied from CarParams so the TORCS-style sensors need no params
+
+    @property
+    def speed_mps(self) -> float:
+        """LONGITUDINAL speed of the CoG (TORCS speed_x), the one A5/A7 compare wheels with."""
+        return self.vx_mps
+
+    @property
+    def ground_speed_mps(self) -> float:
+        return math.hypot(self.vx_mps, self.vy_mps)
+
+    @property
+    def driven_wheels_speed_mps(self) -> float:
+        """Mean circumferential speed of the two driven (rear) wheels."""
+        return 0.5 * (self.omega_rl_radps + self.omega_rr_radps) * self.wheel_radius_m
+
+    @property
+    def avg_wheels_speed_mps(self) -> float:
+        w = self.omega_fl_radps + self.omega_fr_radps + self.omega_rl_radps + self.omega_rr_radps
+        return 0.25 * w * self.wheel_radius_m
+
+    @property
+    def rpm(self) -> float:
+        return self.engine_rpm
+
+
+def _wrap(a_rad: float) -> float:
+    a = math.atan2(math.sin(a_rad), math.cos(a_rad))
+    return math.pi if a <= -math.pi else a  # (-pi, pi], not [-pi, pi]
+
+
+def _cog_ahead_of_centre_m(p: CarParams) -> float:
+    # The ONE centre <-> CoG conversion: CoG lies this far ahead of the centre along body x.
+    return 0.5 * p.length_m - p.front_overhang_m - p.cog_to_front_axle_m
+
+
+def gear_for_speed(p: CarParams, speed_mps: float) -> int:
+    """Gear the automatic settles in when cruising (accel <= 0.5): highest gear above the
+    downshift rpm, with 5 % margin (ratio steps <= 1.78 keep it below upshift_rpm_light)."""
+    w = abs(speed_mps) / p.wheel_radius_m * p.final_drive * _RPM_PER_RADPS
+    for g in range(len(p.gear_ratios), 1, -1):
+        if w * p.gear_ratios[g - 1] >= 1.05 * p.downshift_rpm_light:
+            return g
+    return 1
+
+
+def rpm_for_speed(p: CarParams, speed_mps: float, gear: int | None = None) -> float:
+    """Engine rpm at that speed in `gear` (default: gear_for_speed); never below idle (the
+    clutch slips). Not capped at the redline. A4's allowed_rpm: pass state.gear."""
+    g = gear_for_speed(p, speed_mps) if gear is None else gear
+    w = abs(speed_mps) / p.wheel_radius_m * p.gear_ratios[g - 1] * p.final_drive
+    return max(p.idle_rpm, w * _RPM_PER_RADPS)
+
+
+def initial_state(
+    p: CarParams, x_m: float, y_m: float, yaw_rad: float, speed_mps: float = 0.0
+) -> CarState:
+    om = speed_mps / p.wheel_radius_m
+    return CarState(
+        x_m,
+        y_m,
+        _wrap(yaw_rad),
+        speed_mps,
+        0.0,
+        0.0,
+        om,
+        om,
+        om,
+        om,
+        gear_for_speed(p, speed_mps),
+        rpm_for_speed(p, speed_mps),
+        0.0,
+        0.0,
+        1e9,
+        p.wheel_radius_m,
+    )
+
+
+def _engine_torque_nm(p: CarParams, rpm: float) -> float:
+    rs, ts = p.torque_rpm, p.torque_nm
+    i = bisect_right(rs, rpm)
+    if i == 0:
+        return ts[0]
+    if i == len(rs):
+        return ts[-1]
+    r0, r1 = rs[i - 1], rs[i]
+    return ts[i - 1] + (ts[i] - ts[i - 1]) * (rpm - r0) / (r1 - r0)
+
+
+def _wheel(
+    om, u, du, w, fz, t_drive, t_brake, inertia, h, p_r, inv_kp, inv_ap, vmin, mu, c, b, side
+):
+    """One wheel, one substep: semi-implicit spin update with the tyre's secant stiffness
+    frozen (stable for any stiffness), then the tyre forces (wheel frame) at the new spin.
+    u, w: wheel-frame ground velocity of the contact patch (forward, left) at the start;
+    du: predicted change of u over the substep. The secant comes from the consistent start
+    state, the force from the consistent end state: otherwise slip lags or leads by h*ax
+    and the force overshoots the peak. side: side-force factor (friction ellipse)."""
+    den = abs(u)
+    if den < vmin:
+        den = vmin
+    sx = (om * p_r - u) / den * inv_kp
+    sy = w / den * inv_ap
+    sig = math.sqrt(sx * sx + sy * sy)
+    fmax = mu * fz
+    ksec = fmax * c * b if sig < 1e-6 else fmax * math.sin(c * math.atan(b * sig)) / sig
+    kx = ksec * inv_kp / den  # Fx = kx * (om * r - u)
+    a = h / inertia
+    denom = 1.0 + a * p_r * p_r * kx
+    u += du
+    om1 = (om + a * (t_drive + p_r * kx * u)) / denom
+    db = a * t_brake / denom  # brake + rolling resistance: friction torques, never reverse om
+    if om1 > db:
+        om1 -= db
+    elif om1 < -db:
+        om1 += db
+    else:
+        om1 = 0.0
+    return om1, kx * (om1 * p_r - u), -side * ksec * sy
+
+
+def step(p: CarParams, s: CarState, command: HostCommand, dt_s: float) -> CarState:
+    """Advance by dt_s (any size; subdivided into substeps <= p.max_substep_s)."""
+    steer = min(1.0, max(-1.0, command.steer))
+    accel = min(1.0, max(0.0, command.accel))
+    brake = min(1.0, max(0.0, command.brake))
+    n = max(1, math.ceil(dt_s / p.max_substep_s - 1e-9))
+    h = dt_s / n
+    m, r_w, big_l = p.mass_kg, p.wheel_radius_m, p.wheelbase_m
+    a_f = p.cog_to_front_axle_m
+    b_r = big_l - a_f
+    ht = 0.5 * p.track_m
+
+    # Automatic gearbox, once per call, scheduled on vehicle speed (as a TCU does), not on the
+    # driven wheels: a spinning or locked wheel must not make it hunt.
+    gear, since = s.gear, s.since_shift_s + dt_s
+    rpm_w = max(0.0, s.vx_mps) / p.wheel_radius_m * p.final_drive * _RPM_PER_RADPS
+    up = p.upshift_rpm_light + accel * (p.upshift_rpm_full - p.upshift_rpm_light)
+    down = p.downshift_rpm_light + max(0.0, 2.0 * accel - 1.0) * (
+        p.downshift_rpm_full - p.downshift_rpm_light
+    )
+    ratios = p.gear_ratios
+    if since >= p.shift_interval_s:
+        if gear < len(ratios) and rpm_w * ratios[gear - 1] > up:
+            gear, since = gear + 1, 0.0
+        elif gear > 1 and rpm_w * ratios[gear - 1] < down and rpm_w * ratios[gear - 2] < up:
+            gear, since = gear - 1, 0.0
+    ratio = ratios[gear - 1] * p.final_drive
+    rpm_per_radps = ratio * _RPM_PER_RADPS
+    clutch_rpm = p.idle_rpm + accel * (p.launch_rpm - p.idle_rpm)
+
+    psi = s.yaw_rad
+    off = _cog_ahead_of_centre_m(p)
+    x = s.x_m + off * math.cos(psi)
+    y = s.y_m + off * math.sin(psi)
+    vx, vy, yr = s.vx_mps, s.vy_mps, s.yaw_rate_radps
+    om_fl, om_fr = s.omega_fl_radps, s.omega_fr_radps
+    om_rl, om_rr = s.omega_rl_radps, s.omega_rr_radps
+    delta, ax = s.steer_rad, s.ax_mps2
+    delta_cmd = steer * p.steer_lock_rad
+    lag = 1.0 - math.exp(-h / p.steer_lag_s)
+    tb_f = 0.5 * brake * p.brake_torque_max_nm * p.brake_front_share
+    tb_r = 0.5 * brake * p.brake_torque_max_nm - tb_f
+    crr_r = p.rolling_coeff * r_w
+    fz_f0, fz_r0 = 0.5 * m * _G_MPS2 * b_r / big_l, 0.5 * m * _G_MPS2 * a_f / big_l
+    k_tr = 0.5 * m * p.cog_height_m / big_l
+    i_f, i_r = p.wheel_inertia_kgm2, p.wheel_inertia_kgm2 + p.driveline_inertia_kgm2
+    tyre_b = math.tan(0.5 * math.pi / p.tyre_shape)  # this magic-formula B peaks at sig = 1
+    tyre_f = (
+        h,
+        r_w,
+        1.0 / p.slip_peak,
+        1.0 / p.slip_angle_front_rad,
+        p.slip_min_speed_mps,
+        p.mu,
+        p.tyre_shape,
+        tyre_b,
+        p.front_side_grip,
+    )
+    tyre_r = (
+        h,
+        r_w,
+        1.0 / p.slip_peak,
+        1.0 / p.slip_angle_rear_rad,
+        p.slip_min_speed_mps,
+        p.mu,
+        p.tyre_shape,
+        tyre_b,
+        1.0,
+    )
+    k_drag = 0.5 * p.air_density_kgpm3 * p.drag_area_m2
+    v_kin, v_dyn = p.kinematic_below_mps, p.dynamic_above_mps
+    inv_m, inv_iz = 1.0 / m, 1.0 / p.yaw_inertia_kgm2
+    eff, redline = p.driveline_efficiency, p.redline_rpm
+    fr0, fr1 = p.friction_nm, p.friction_nm_per_rpm
+
+    for _ in range(n):
+        delta += (delta_cmd - delta) * lag
+        cd, sd = math.cos(delta), math.sin(delta)
+        tr = k_tr * ax  # per-wheel load moved to the REAR axle (ax < 0 when braking)
+        fz_f = max(0.0, fz_f0 - tr)
+        fz_r = max(0.0, fz_r0 + tr)
+        # Engine: clutch slips (engine held at clutch_rpm) until the wheels can carry it.
+        rpm_w = 0.5 * (om_rl + om_rr) * rpm_per_radps
+        if rpm_w < clutch_rpm:
+            t_eng = accel * _engine_torque_nm(p, clutch_rpm)
+        else:
+            fric = fr0 + fr1 * rpm_w  # engine braking; throttle adds torque on top of it
+            t_full = 0.0 if rpm_w >= redline else _engine_torque_nm(p, rpm_w) + fric
+            t_eng = accel * t_full - fric
+        t_axle = t_eng * ratio * (eff if t_eng > 0.0 else 1.0)
+        du = h * ax
+        vyf, vyr, dv = vy + a_f * yr, vy - b_r * yr, yr * ht
+        wf = vyf * cd - vx * sd
+        om_fl, fx_fl, fy_fl = _wheel(
+            om_fl, (vx - dv) * cd + vyf * sd, du, wf, fz_f, 0.0, tb_f + crr_r * fz_f, i_f, *tyre_f
+        )
+        om_fr, fx_fr, fy_fr = _wheel(
+            om_fr, (vx + dv) * cd + vyf * sd, du, wf, fz_f, 0.0, tb_f + crr_r * fz_f, i_f, *tyre_f
+        )
+        om_rl, fx_rl, fy_rl = _wheel(
+            om_rl, vx - dv, du, vyr, fz_r, 0.5 * t_axle, tb_r + crr_r * fz_r, i_r, *tyre_r
+        )
+        om_rr, fx_rr, fy_rr = _wheel(
+            om_rr, vx + dv, du, vyr, fz_r, 0.5 * t_axle, tb_r + crr_r * fz_r, i_r, *tyre_r
+        )
+        fxf, fyf = fx_fl + fx_fr, fy_fl + fy_fr
+        fx_b = fxf * cd - fyf * sd + fx_rl + fx_rr
+        fyf_b = fxf * sd + fyf * cd
+        fyr = fy_rl + fy_rr
+        ax = (fx_b - k_drag * vx * abs(vx)) * inv_m
+        mz = a_f * fyf_b - b_r * fyr + ht * ((fx_fr - fx_fl) * cd + fx_rr - fx_rl)
+        vx, vy, yr = (
+            vx + h * (ax + vy * yr),
+            vy + h * ((fyf_b + fyr) * inv_m - vx * yr),
+            yr + h * mz * inv_iz,
+        )
+        wdyn = (abs(vx) - v_kin) / (v_dyn - v_kin)
+        if wdyn < 1.0:  # blend toward the kinematic bicycle (rear axle does not slip)
+            wdyn = max(0.0, wdyn)
+            yr_kin = vx * math.tan(delta) / big_l
+            yr = wdyn * yr + (1.0 - wdyn) * yr_kin
+            vy = wdyn * vy + (1.0 - wdyn) * yr_kin * b_r
+        psi += h * yr
+        c, sn = math.cos(psi), math.sin(psi)
+        x += h * (vx * c - vy * sn)
+        y += h * (vx * sn + vy * c)
+
+    rpm = max(p.idle_rpm, clutch_rpm, 0.5 * (om_rl + om_rr) * rpm_per_radps)
+    psi = _wrap(psi)
+    return CarState(
+        x - off * math.cos(psi),
+        y - off * math.sin(psi),
+        psi,
+        vx,
+        vy,
+        yr,
+        om_fl,
+        om_fr,
+        om_rl,
+        om_rr,
+        gear,
+        rpm,
+        delta,
+        ax,
+        since,
+        r_w,
+    )

@@ -1,0 +1,13 @@
+"""Unit conversions and angle arithmetic shared by every layer (SUMO's own live in the bridge)."""
+
+from __future__ import annotations
+
+import math
+
+KMH_PER_MPS = 3.6  # km/h in one m/s
+
+
+def wrap_angle(a_rad: float) -> float:
+    """a in (-pi, pi]."""
+    a = math.remainder(a_rad, math.tau)
+    return math.pi if a <= -math.pi else a
