@@ -11,7 +11,6 @@ from cosim.controller import a1a8
 from cosim.controller.a1a8 import A1A8Params, A1A8State
 from cosim.controller.agentstate import (
     AgentParams,
-    LaneLayout,
     agent_state,
     assess,
     host_path,
@@ -19,6 +18,7 @@ from cosim.controller.agentstate import (
     needed_brake_distance,
     overlaps,
 )
+from cosim.controller.base import LaneLayout
 from cosim.sensing.affordance import Indicators
 from cosim.sensing.opponents import Opponent
 from cosim.sim import vehicle
@@ -246,3 +246,56 @@ def test_decide_chains_the_algorithms_and_returns_the_next_state() -> None:
     blocked = (opp(7.0, 0.0, speed=5.0),)
     cmd, st = a1a8.decide(ind(d2=7, d1=5, d3=5), blocked, car, CAR, LAYOUT, 20.5, 1 / 30, st, P)
     assert st.agent_state == 2 and cmd.brake == 1.0 and cmd.accel == 0.0
+
+
+# ---------------------------------------------------------------------- lane ends (addition)
+def _ending(lane: int, end_m: float, count: int = 3) -> LaneLayout:
+    layout = LaneLayout.uniform(count, 4.0)
+    ends = tuple(end_m if j == lane else math.inf for j in range(count))
+    return dataclasses.replace(layout, ends_m=ends)
+
+
+def test_a2_leaves_a_lane_that_ends_and_never_enters_one() -> None:
+    layout = _ending(0, 60.0)  # the right lane ends 60 m ahead
+    st = A1A8State(offset_m=layout.offsets_m[0], target_lane=0)
+    agents = assess((), 15.0, L, W, host_path(-4.0, -4.0, W, A8), A8)
+    _, target, returning = a1a8.get_offset(ind(-4.0), agents, (), layout, 15.0, 20.5, L, st, P)
+    assert target == 1 and not returning  # out at the overtaking rate
+    # From the middle lane, the right lane is home no more, nor an overtaking option.
+    st = A1A8State(offset_m=0.0, target_lane=1)
+    _, target, _ = a1a8.get_offset(ind(0.0), agents, (), layout, 15.0, 20.5, L, st, P)
+    assert target == 1
+    blocked = (opp(8.0, 0.0),)
+    agents = assess(blocked, 15.0, L, W, host_path(0.0, 0.0, W, A8), A8)
+    _, target, _ = a1a8.get_offset(
+        ind(0, d1=6, d2=8, d3=40), agents, blocked, layout, 15.0, 20.5, L, st, P
+    )
+    assert target == 1  # the free right lane ends: no overtaking there
+    # Far enough ahead the same lane is usable again.
+    far = _ending(0, 400.0)
+    _, target, _ = a1a8.get_offset(
+        ind(0, d1=6, d2=8, d3=40), agents, blocked, far, 15.0, 20.5, L, st, P
+    )
+    assert target == 0
+
+
+def test_a4_slows_to_stop_before_the_end_of_its_lane_when_it_cannot_leave() -> None:
+    layout = _ending(0, 45.0)
+    v = a1a8.lane_end_speed(layout, 0, 20.0, P)
+    assert v == pytest.approx(math.sqrt(2 * P.follow_decel_mps2 * (45.0 - P.lane_end_margin_m)))
+    assert a1a8.lane_end_speed(layout, 1, 20.0, P) == math.inf
+    assert a1a8.lane_end_speed(_ending(0, 45.0, count=1), 0, 20.0, P) == math.inf  # all end
+
+
+def test_the_target_lane_is_followed_by_its_position_where_a_lane_is_added_on_the_right() -> None:
+    two = LaneLayout.uniform(2, 4.0)  # lanes at -2 (0) and +2 (1)
+    st = A1A8State(offset_m=-2.0, target_lane=0, target_centre_m=-2.0)
+    car = vehicle.initial_state(CAR, 0.0, 0.0, 0.0, 15.0)
+    _, st = a1a8.decide(ind(-2.0), (), car, CAR, two, 20.5, 0.0, st, P)
+    assert st.target_lane == 0
+    # A lane is added on the right: SUMO's index 0 is the new lane, the Host's is 1 now. The
+    # reference line moves through a taper, so the Host's lane centre moves a little (-2 ->
+    # -1.6); the new lane appears a whole lane away.
+    three = LaneLayout((-5.6, -1.6, 2.4), (4.0,) * 3, (300.0, math.inf, math.inf))
+    _, st = a1a8.decide(ind(-1.6), (), car, CAR, three, 20.5, 1 / 30, st, P)
+    assert st.target_lane == 1 and st.lane_changes == 0

@@ -41,7 +41,7 @@ def test_optimal_velocity_car_following() -> None:
     assert dd._ov_speed(5.0, 20.0, P) == pytest.approx(0.0, abs=1e-9)  # stop at 5 m
     assert dd._ov_speed(3.0, 20.0, P) == 0.0
     assert dd._ov_speed(10.0, 20.0, P) == pytest.approx(20 * (1 - math.exp(-1.386 + 0.693)))
-    st, follow = dd._lane_change_start(in_lane(dist_mm=12.0), DeepDrivingState(), 3, P)
+    st, follow = dd._lane_change_start(in_lane(dist_mm=12.0), DeepDrivingState(), 3, 0, P)
     assert follow and st.lane_change == 0  # blocked but no side is clear yet: follow
 
 
@@ -99,3 +99,15 @@ def test_two_lanes_prefer_the_right_lane() -> None:
     st = DeepDrivingState(right_clear=True, right_timer=30, timer_set=30)
     _, st = dd.decide(f, 18.0, 2, V, st, P)
     assert st.lane_change == 2
+
+
+def test_deepdriving_leaves_the_rightmost_lane_where_it_ends() -> None:
+    """(addition) In the right lane of two (no lane right of it) that ends ahead."""
+    right = in_lane(to_marking_rr=9.5)
+    clear = DeepDrivingState(left_clear=True, right_clear=True)
+    assert dd._lane_change_start(right, clear, 2, -1, P)[0].lane_change == -2
+    assert dd._lane_change_start(right, clear, 2, 0, P)[0].lane_change == 0  # it goes on: stay
+    # Never back into a lane that ends: a 2-lane road keeps right only where that lane goes on.
+    left = in_lane(to_marking_ll=-9.5)
+    assert dd._lane_change_start(left, clear, 2, 0, P)[0].lane_change == 2
+    assert dd._lane_change_start(left, clear, 2, -1, P)[0].lane_change == 0

@@ -88,3 +88,22 @@ def test_a_network_is_built_once_per_file_version(tmp_path) -> None:
     rebuilt = road_from_net(net)
     assert rebuilt is not first  # an edited file is read again
     assert np.array_equal(rebuilt.xy, first.xy)
+
+
+def test_lane_ends_where_lanes_are_dropped_and_nowhere_on_a_uniform_loop(test_road) -> None:
+    import math
+
+    from cosim.nets.external import main_line
+    from cosim.road.net import resolve_network
+
+    assert np.isinf(test_road.lane_end_m).all()
+    net = resolve_network("external/highway_section")
+    road = road_from_net(net, main_line(net))
+    ends = road.lane_end_m
+    # 2 -> 3 -> 2 lanes twice: the added right lane ends twice, every lane at the route's end.
+    dropped = sorted({round(i * road.ds_m) for i, j in zip(*np.nonzero(ends == 0.0)) if j == 0})
+    assert len(dropped) == 3 and dropped[-1] == round(road.length_m)
+    first = dropped[0] / road.ds_m
+    k = int(first) - 50  # 50 samples before the first drop: in the added lane, which ends
+    assert ends[k, 0] == pytest.approx(first * road.ds_m - k * road.ds_m, abs=1.5)
+    assert math.isinf(ends[k, 2]) or ends[k, 2] > ends[k, 0] + 300

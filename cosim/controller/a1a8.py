@@ -33,6 +33,12 @@ Readings of the paper, and what SUMO made us add (each addition names its parame
   when the opponents sensor shows it free (the sensor corrects D1/D3, as the paper says; SUMO's
   Agents do not make room for a car not yet in their lane), a change is aborted while the Host
   has not crossed, and the Host does not return in front of a slower car (return_ahead_m).
+  Where the road changes (lane_end_*; the map's lane ends, Observation.lanes): the target lane
+  is followed by its position, since SUMO renumbers lanes where one is added on the right (by
+  index, the Host swerved into every added lane); a lane that ends within lane_end_time_s of
+  travel is left for the lanes that go on and is no option to overtake into; home is the
+  rightmost lane that goes on past the map's horizon; short of room, A4 slows the Host to stop
+  lane_end_margin_m before the end.
 - A3 FILTERS. For the Agent in state 3 laterally within near_gap_m: steer = parm1 steer +
   parm2 diff_yaw / steer_lock, applied only while the two cars converge (TORCS bt's
   filterSColl, which A3 comes from).
@@ -100,6 +106,10 @@ class A1A8Params:
     rear_ttc_s: float = 3.0  # s of that car's closing speed added to rear_gap_m (addition)
     home_lane: Literal["middle", "right"] = "right"  # where the offset returns (see docstring)
     return_ahead_m: float = 40.0  # m, no return into a lane with a slower car this close ahead
+    # Lane drops and the ends of added lanes, from the map (addition; docs/controller.md):
+    lane_end_time_s: float = 8.0  # s of travel: a lane ending within this is left, not entered
+    lane_end_min_m: float = 80.0  # m, ... and within this at least, whatever the speed
+    lane_end_margin_m: float = 15.0  # m short of a lane's end where a Host with no room stops
     # A3 FILTERS
     near_gap_m: float = 1.0  # m edge to edge: an Agent alongside this close is "near"
     parm1: float = 1.0  # weight of A1's steer
@@ -127,6 +137,7 @@ class A1A8Params:
 class A1A8State:
     offset_m: float = math.nan  # A2's lateral target, carriageway frame (+ left)
     target_lane: int = -1  # SUMO lane index whose centre the offset moves to; -1: not yet set
+    target_centre_m: float = math.nan  # that lane's centre, to follow it where lanes renumber
     returning: bool = False  # the target is the way home (return_m), not an overtake (parms_m)
     tangent_rad: float = math.nan  # road tangent estimate at the last curvature update
     travelled_m: float = 0.0  # since that estimate
@@ -181,6 +192,7 @@ def get_offset(
     lane_now = layout.lane_of(ind.to_middle_m)
     target = min(max(st.target_lane, 0), layout.count - 1)
     returning = st.returning
+    reach = lane_end_reach(v_mps, p)
 
     def free(lane: int) -> bool:
         return lane_is_free(
@@ -195,7 +207,11 @@ def get_offset(
         and ind.d2_m < p.blocked_d2_m + p.blocked_headway_s * v_mps
     )
     if target == lane_now:
-        if blocked:  # Agent_State1 and the Host's lane is occupied: overtake
+        if not layout.goes_on(target, reach):  # its lane ends: towards the lanes that go on
+            step = layout.toward_going_on(target, reach)
+            if free(step):
+                target, returning = step, False
+        elif blocked:  # Agent_State1 and the Host's lane is occupied: overtake
             rel = front.to_middle_m - layout.offsets_m[lane_now]
             side_m = p.agent_side_frac * layout.widths_m[lane_now]
             left, right = lane_now + 1, lane_now - 1
@@ -208,10 +224,10 @@ def get_offset(
                     lane for lane, d in ((left, ind.d1_m), (right, ind.d3_m)) if d > p.free_di_m
                 )
             for lane in options:
-                if free(lane):
+                if free(lane) and layout.goes_on(lane, reach):
                     target, returning = lane, False
                     break
-        elif target != (home := layout.home_lane(p.home_lane)):  # the offset goes home
+        elif target != (home := layout.home_lane(p.home_lane, math.inf)):  # the offset goes home
             step = target + (1 if home > target else -1)
             if free(step) and not slower_ahead_within(
                 step, layout, readings, v_cap_mps, p.return_ahead_m, a8
@@ -267,6 +283,20 @@ def _matching_speed(front: Opponent, host_length_m: float, p: A1A8Params) -> flo
     if c <= 0.0:
         return 0.0
     return b * (-h + math.sqrt(h * h + 2.0 * c / b))
+
+
+def lane_end_reach(v_mps: float, p: A1A8Params) -> float:
+    """m ahead within which a lane's end makes the Host leave it (or not enter it)."""
+    return max(p.lane_end_min_m, p.lane_end_time_s * v_mps)
+
+
+def lane_end_speed(layout: LaneLayout, lane: int, v_mps: float, p: A1A8Params) -> float:
+    """Highest speed that still stops lane_end_margin_m short of the end of `lane` (braking at
+    follow_decel_mps2), while it ends; inf when it goes on (addition)."""
+    if layout.goes_on(lane, lane_end_reach(v_mps, p)):
+        return math.inf
+    room = max(0.0, layout.end_m(lane) - p.lane_end_margin_m)
+    return math.sqrt(2.0 * p.follow_decel_mps2 * room)
 
 
 def allowed_speed(
@@ -328,6 +358,8 @@ def decide(
     if st.target_lane < 0 or math.isnan(st.offset_m):
         lane = layout.lane_of(ind.to_middle_m)
         st = replace(st, target_lane=lane, offset_m=layout.offsets_m[lane])
+    elif st.target_centre_m == st.target_centre_m:  # (not NaN) where lanes renumber, follow it
+        st = replace(st, target_lane=layout.nearest(st.target_centre_m))
     path = host_path(ind.to_middle_m, st.offset_m, width, p.a8)
     agents = assess(readings, v, length, width, path, p.a8)
     offset, target, returning = get_offset(
@@ -336,6 +368,7 @@ def decide(
     steer_cmd = filters(steer(ind, offset, layout, lock, p), agents, car.yaw_rad, width, lock, p)
     st = road_curvature(ind, car.yaw_rad, v, dt, st, p)
     v_follow = following_speed(readings, path, length, p)
+    v_follow = min(v_follow, lane_end_speed(layout, layout.lane_of(ind.to_middle_m), v, p))
     allowed = allowed_speed(st.kappa_per_m, v_cap_mps, v_follow, p)
     accel_cmd = tcs(accel(v, allowed, car, car_params), car.driven_wheels_speed_mps, v, p)
     brake_cmd = abs_filter(brake(v, allowed, agents.state), v, car.avg_wheels_speed_mps, p)
@@ -343,8 +376,8 @@ def decide(
         accel_cmd = 0.0
     changes = st.lane_changes + (target != st.target_lane)
     st = replace(
-        st, offset_m=offset, target_lane=target, returning=returning, last_t_s=t_s,
-        agent_state=agents.state, lane_changes=changes,
+        st, offset_m=offset, target_lane=target, target_centre_m=layout.offsets_m[target],
+        returning=returning, last_t_s=t_s, agent_state=agents.state, lane_changes=changes,
     )  # fmt: skip
     return HostCommand(steer_cmd, accel_cmd, brake_cmd).clipped(), st
 

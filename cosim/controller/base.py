@@ -28,17 +28,28 @@ class LaneLayout:
 
     offsets_m: tuple[float, ...]  # lane centres, carriageway frame (the frame of toMiddle)
     widths_m: tuple[float, ...]
+    # m ahead to where each lane ends (a lane drop, an added lane's end); inf: it goes on
+    ends_m: tuple[float, ...] = ()
 
     @staticmethod
     def at(road: Road, s_m: float) -> LaneLayout:
-        offsets, widths = road.lanes_at(s_m)
-        return LaneLayout(tuple(offsets.tolist()), tuple(widths.tolist()))
+        i = int(road.index(s_m))
+        count = int(road.lane_count[i])
+        return LaneLayout(
+            tuple(road.lane_offsets_m[i, :count].tolist()),
+            tuple(road.lane_widths_m[i, :count].tolist()),
+            tuple(road.lane_end_m[i, :count].tolist()),
+        )
 
     @staticmethod
     def uniform(count: int, width_m: float) -> LaneLayout:
         """`count` lanes of `width_m`, centred on the carriageway (tests, synthetic scenes)."""
         offsets = tuple((j - (count - 1) / 2) * width_m for j in range(count))
-        return LaneLayout(offsets, (width_m,) * count)
+        return LaneLayout(offsets, (width_m,) * count, (math.inf,) * count)
+
+    def end_m(self, lane: int) -> float:
+        """m ahead to where `lane` ends (inf where the layout does not say)."""
+        return self.ends_m[lane] if self.ends_m else math.inf
 
     @property
     def count(self) -> int:
@@ -66,13 +77,37 @@ class LaneLayout:
                 best, best_err = j, err
         return best
 
-    def home_lane(self, rule: str = "middle") -> int:
-        """Where the Host settles. "middle": the middle lane (the paper's toMiddle -> 0), with an
-        even count the one right of the middle marking; "right": the rightmost lane."""
-        n = len(self.offsets_m)
+    def nearest(self, d_m: float) -> int:
+        """The lane whose centre is nearest to d: a lane followed by its position keeps its
+        identity where SUMO renumbers the lanes (one added or dropped on the right)."""
+        return min(range(len(self.offsets_m)), key=lambda j: abs(self.offsets_m[j] - d_m))
+
+    def goes_on(self, lane: int, reach_m: float) -> bool:
+        """The lane goes on for reach_m at least, or as far as any lane does (at a route's end
+        every lane ends, and none is better to be in)."""
+        end = self.end_m(lane)
+        return end >= reach_m or end >= max(self.end_m(j) for j in range(self.count))
+
+    def toward_going_on(self, lane: int, reach_m: float) -> int:
+        """The neighbour of `lane` toward the nearest lane that goes on for reach_m (the way out
+        of a lane that ends); `lane` itself when it goes on."""
+        if self.goes_on(lane, reach_m):
+            return lane
+        target = min(
+            (j for j in range(self.count) if self.goes_on(j, reach_m)),
+            key=lambda j: (abs(j - lane), j),
+        )
+        return lane + (1 if target > lane else -1)
+
+    def home_lane(self, rule: str = "middle", reach_m: float = 0.0) -> int:
+        """Where the Host settles, among the lanes that go on for reach_m. "middle": the middle
+        lane (the paper's toMiddle -> 0), with an even count the one right of the middle
+        marking; "right": the rightmost lane."""
+        lanes = [j for j in range(self.count) if self.goes_on(j, reach_m)]
+        n = len(lanes)
         if rule == "right":
-            return 0
-        return n // 2 if n % 2 else max(0, n // 2 - 1)
+            return lanes[0]
+        return lanes[n // 2 if n % 2 else max(0, n // 2 - 1)]
 
 
 @dataclass(frozen=True)

@@ -53,6 +53,9 @@ class DeepDrivingParams:
     speed_per_steer_mps: float = 4.5  # m/s of desired speed lost per unit of steering sum
     accel_gain: float = 0.2  # pedal per m/s below the desired speed (+1 m/s)
     brake_gain: float = 0.1  # pedal per m/s above the desired speed
+    # (addition) lane ends, from the map (docs/controller.md):
+    lane_end_time_s: float = 8.0  # s of travel: an outer lane ending within this is left
+    lane_end_min_m: float = 80.0  # m, ... and within this at least, whatever the speed
 
 
 @dataclass(frozen=True)
@@ -79,14 +82,21 @@ def _ov_speed(dist_mm: float, v_top: float, p: DeepDrivingParams) -> float:
 
 
 def _lane_change_start(
-    f: DeepDrivingIndicators, st: DeepDrivingState, lanes: int, p: DeepDrivingParams
+    f: DeepDrivingIndicators, st: DeepDrivingState, lanes: int, ends: int, p: DeepDrivingParams
 ) -> tuple[DeepDrivingState, bool]:
-    """Decide a lane change from lane 0; returns (state, follow) - follow: apply slow_down."""
+    """Decide a lane change from lane 0; returns (state, follow) - follow: apply slow_down.
+    ends: -1 when the rightmost lane ends ahead, +1 the leftmost, 0 neither (addition)."""
     trend = sum(st.steering)
-    left_ok = f.to_marking_ll > -8.0 and st.left_clear
-    right_ok = f.to_marking_rr < 8.0 and st.right_clear
+    left_ok = f.to_marking_ll > -8.0 and st.left_clear and ends != 1
+    right_ok = f.to_marking_rr < 8.0 and st.right_clear and ends != -1
     start_left = dict(lane_change=-2, coe_steer=6.0, lane_changes=st.lane_changes + 1)
     start_right = dict(lane_change=2, coe_steer=6.0, lane_changes=st.lane_changes + 1)
+    # (addition) In the outermost lane where it ends: change out of it as soon as the side is
+    # clear (no lane beyond it: toMarking_RR / LL at their extremes).
+    if ends == -1 and f.to_marking_rr > 8.0 and left_ok:
+        return replace(st, **start_left, left_clear=False, left_timer=30), False
+    if ends == 1 and f.to_marking_ll < -8.0 and right_ok:
+        return replace(st, **start_right, right_clear=False, right_timer=30), False
     if f.dist_mm < p.blocked_m:
         if lanes >= 3:
             if left_ok and 0.0 <= trend < 0.2:
@@ -131,12 +141,13 @@ def _lane_change_start(
                     timer_set=p.timer_2lane,
                 ), False
         return st, True
+    left_back, right_back = st.left_clear and ends != 1, st.right_clear and ends != -1
     if lanes >= 3:  # prefer the centre lane
-        if f.to_marking_rr > 8.0 and st.left_clear and 0.0 <= trend < 0.2:
+        if f.to_marking_rr > 8.0 and left_back and 0.0 <= trend < 0.2:
             return replace(st, **start_left, left_clear=False, left_timer=30), False
-        if f.to_marking_ll < -8.0 and st.right_clear and -0.2 < trend <= 0.0:
+        if f.to_marking_ll < -8.0 and right_back and -0.2 < trend <= 0.0:
             return replace(st, **start_right, right_clear=False, right_timer=30), False
-    elif lanes == 2 and f.to_marking_ll < -8.0 and st.right_clear and -0.2 < trend <= 0.0:
+    elif lanes == 2 and f.to_marking_ll < -8.0 and right_back and -0.2 < trend <= 0.0:
         return replace(st, **start_right, right_clear=False, right_timer=20), False  # keep right
     return st, False
 
@@ -243,14 +254,15 @@ def decide(
     v_cap_mps: float,
     st: DeepDrivingState,
     p: DeepDrivingParams,
+    ends: int = 0,
 ) -> tuple[HostCommand, DeepDrivingState]:
-    """One DeepDriving decision on the fourteen indicators."""
+    """One DeepDriving decision on the fourteen indicators; `ends` as in _lane_change_start."""
     st = _side_timers(f, st, p)
     slow_down = math.inf
     if lanes <= 1:
         follow = f.dist_mm < p.blocked_m
     elif st.lane_change == 0:
-        st, follow = _lane_change_start(f, st, lanes, p)
+        st, follow = _lane_change_start(f, st, lanes, ends, p)
     else:
         follow = False
     if follow:
@@ -280,14 +292,17 @@ class DeepDriving:
     ) -> tuple[HostCommand, DeepDrivingState]:
         if obs.dd_indicators is None:
             raise ValueError("DeepDriving needs perceived indicators (obs.dd_indicators)")
-        return decide(
-            obs.dd_indicators,
-            max(0.0, obs.car.speed_mps),
-            obs.lanes.count,  # the lane count where the Host is: which variant of the controller
-            obs.max_speed_mps,
-            st,
-            self.p,
+        v = max(0.0, obs.car.speed_mps)
+        lanes = obs.lanes  # the map where the Host is: which variant, which outer lane ends
+        reach = max(self.p.lane_end_min_m, self.p.lane_end_time_s * v)
+        ends = (
+            -1
+            if not lanes.goes_on(0, reach)
+            else 1
+            if not lanes.goes_on(lanes.count - 1, reach)
+            else 0
         )
+        return decide(obs.dd_indicators, v, lanes.count, obs.max_speed_mps, st, self.p, ends)
 
 
 __all__ = [

@@ -20,6 +20,7 @@ from cosim.road.road import (
     CURVATURE_WINDOW_M,
     HEADING_WINDOW_M,
     LANE_CENTRE_TOLERANCE_M,
+    LANE_END_HORIZON_M,
     TAPER_M,
     LaneRef,
     Road,
@@ -159,6 +160,7 @@ def _assemble(
     # Polyline corners are not bends: average (OSM nodes lie 10-30 m apart).
     curvature = _moving_average(raw, max(1, int(round(CURVATURE_WINDOW_M / ds))), closed)
     lane_offsets = offsets[src]
+    lane_widths = widths[src]
     road = Road(
         xy=new_xy,
         ds_m=ds,
@@ -168,12 +170,44 @@ def _assemble(
         curvature_per_m=curvature,
         lane_count=np.sum(~np.isnan(lane_offsets), axis=1),
         lane_offsets_m=lane_offsets,
-        lane_widths_m=widths[src],
+        lane_widths_m=lane_widths,
         left_border_m=left[src],
         right_border_m=right[src],
+        lane_end_m=_lane_ends(lane_offsets, lane_widths, ds, closed),
         name=name,
     )
     return road, [float(cum[m]) for m in marks]
+
+
+def _lane_ends(offsets: np.ndarray, widths: np.ndarray, ds: float, closed: bool) -> np.ndarray:
+    """(N, lanes) m from each sample to where its lane ends, walking back from the end.
+
+    Lane j at sample i goes on as the lane of sample i + 1 whose centre is within half a lane
+    width of its own: centres move smoothly through a taper, while an added lane appears and a
+    dropped one disappears a whole lane away. A lane that goes on past LANE_END_HORIZON_M, or
+    round a loop whose lanes never end, reads inf."""
+    n, lanes = offsets.shape
+    rows = offsets.tolist()
+    half = (0.5 * np.fmin.reduce(widths, axis=1)).tolist()  # per sample: half its narrowest lane
+    end = [[math.inf] * lanes for _ in range(n)]
+    nxt = end[0] if closed else [0.0] * lanes
+    for _ in range(2 if closed else 1):  # a loop: the second pass sees the first one's start
+        for i in range(n - 1, -1, -1):
+            after = rows[(i + 1) % n] if closed or i + 1 < n else None
+            for j in range(lanes):
+                c = rows[i][j]
+                if c != c:  # NaN: no lane j here
+                    end[i][j] = math.nan
+                    continue
+                best = 0.0  # the lane ends at this sample unless a lane of the next goes on
+                if after is not None:
+                    for k in range(lanes):
+                        if abs(after[k] - c) < half[i]:  # (NaN compares False)
+                            best = ds + nxt[k]
+                            break
+                end[i][j] = best if best <= LANE_END_HORIZON_M else math.inf
+            nxt = end[i]
+    return np.array(end)
 
 
 def _with_lane_refs(

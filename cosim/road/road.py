@@ -21,6 +21,7 @@ TAPER_M = 60.0  # m over which the reference line follows a change of the carria
 # m; a lane centre that stays this close to its mid-edge offset is parallel to the reference
 # line (the 2-7 mm seen on the shipped loops are the chords of SUMO's lane shapes on bends).
 LANE_CENTRE_TOLERANCE_M = 0.02
+LANE_END_HORIZON_M = 500.0  # m: lane ends farther ahead than this read inf (the map's reach)
 HEADING_WINDOW_M = 20.0  # m, the tangent heading is averaged over this length
 CURVATURE_WINDOW_M = 25.0  # m, curvature is averaged over this length
 
@@ -73,6 +74,9 @@ class Road:
     lane_widths_m: np.ndarray  # (N, max_lanes), NaN = absent
     left_border_m: np.ndarray  # (N,) d of the carriageway's left edge (> 0)
     right_border_m: np.ndarray  # (N,) d of the carriageway's right edge (< 0)
+    # (N, max_lanes) m along the road from each sample to where that lane ends (a lane drop,
+    # the end of an added lane, the route's end); inf beyond LANE_END_HORIZON_M; NaN = absent
+    lane_end_m: np.ndarray
     edges: tuple[str, ...] = ()  # the route's edge ids, in order
     edge_s0_m: tuple[float, ...] = ()  # s at the start of each route edge
     lanes: dict[str, LaneRef] | None = None  # SUMO lane id -> placement (incl. internal lanes)
