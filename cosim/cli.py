@@ -165,22 +165,29 @@ def cmd_collect(args: argparse.Namespace) -> int:
 
 
 def _train_config(path: str, overrides: list[str]):
-    """A training YAML: `data:` (the dataset folder) plus TrainConfig keys."""
+    """A training YAML: `data:` (a dataset folder, or a list of them read as one) plus
+    TrainConfig keys."""
     from cosim.config.io import ConfigError, build, load_yaml, with_overrides
     from cosim.perception.training.config import TrainConfig
 
     data = with_overrides(load_yaml(path), overrides)
     dataset = data.pop("data", None)
-    if not isinstance(dataset, str):
-        raise ConfigError(f"{path}: data: expected the dataset folder (a path)")
+    if isinstance(dataset, str):
+        dataset = [dataset]
+    if not (isinstance(dataset, list) and dataset and all(isinstance(d, str) for d in dataset)):
+        raise ConfigError(f"{path}: data: expected a dataset folder or a list of them")
     return build(TrainConfig, data), dataset
 
 
 def cmd_train(args: argparse.Namespace) -> int:
+    from cosim.config.io import ConfigError
     from cosim.perception.training.train import train
 
     cfg, dataset = _train_config(args.config, args.set or [])
-    print(train(cfg, args.data or dataset, args.out))
+    try:
+        print(train(cfg, args.data or dataset, args.out))
+    except ValueError as error:  # the data or a checkpoint is unusable: one line
+        raise ConfigError(str(error)) from None
     return 0
 
 
@@ -267,7 +274,7 @@ def build_parser() -> argparse.ArgumentParser:
         "config", help="training YAML: data + cosim.perception.training.train.TrainConfig keys"
     )
     p.add_argument("--out", required=True, help="training run folder")
-    p.add_argument("--data", help="dataset folder (overrides the config's data)")
+    p.add_argument("--data", nargs="+", help="dataset folder(s) (override the config's data)")
     p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE")
     p.set_defaults(func=cmd_train)
 

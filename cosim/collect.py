@@ -31,12 +31,16 @@ from tqdm import tqdm
 from cosim.atomic import write_json
 from cosim.camera.appearance import Appearance, random_appearance
 from cosim.camera.model import CameraConfig
-from cosim.config.io import load_config, param, to_dict
+from cosim.config.io import ConfigError, load_config, param, to_dict
+from cosim.controller.perturb import PerturbParams
+from cosim.controller.registry import DriverKind
 from cosim.experiment.config import RunConfig, config_from_dict
 from cosim.experiment.loop import simulate
 from cosim.experiment.scene import prepare
 from cosim.perception.training.store import DatasetWriter, shard_name
 from cosim.render import render
+from cosim.road.build import road_from_net
+from cosim.road.net import network_role, resolve_network
 from cosim.road.road import Road
 from cosim.sensing.affordance import GroundTruth, ground_truth
 from cosim.sensing.affordance import labels as labels_of
@@ -73,6 +77,13 @@ class ScenarioConfig:
         "road), tagged scenario NAME@agent",
         min=0,
     )
+    driver: DriverKind = param(
+        "autopilot",
+        "who drives the Host: the ground-truth autopilot, or a controller on the CNN of "
+        "`checkpoint` (on-policy data, DAgger: its frames are labelled with the truth)",
+    )
+    checkpoint: str | None = param(None, "the CNN that drives when driver is not autopilot")
+    perturb: PerturbParams = param(PerturbParams(), "steering pulses (controller.perturb)")
 
 
 DEFAULT_SCENARIOS = {
@@ -120,11 +131,52 @@ class Episode:
     run: RunConfig
 
 
+def track_list(tracks: tuple[str, ...]) -> list[str]:
+    """The collection's networks: names and paths as given, glob patterns (`data/nets/*.net.xml`)
+    expanded in sorted order."""
+    out: list[str] = []
+    for track in tracks:
+        if any(c in track for c in "*?["):
+            found = sorted(str(p) for p in Path().glob(track))
+            if not found:
+                raise ConfigError(f"tracks: {track!r} matches no file")
+            out += found
+        else:
+            out.append(track)
+    return out
+
+
+def _start_s(road: Road, rng: np.random.Generator, duration_s: float) -> float:
+    """m: where an episode starts, uniform over a loop; on an open route early enough to drive
+    most of the episode before its end (at ~20 m/s)."""
+    if road.closed:
+        return float(rng.uniform(0, road.length_m))
+    return float(rng.uniform(0, max(0.0, road.length_m - 20.0 * duration_s)))
+
+
+def _controller(sc: ScenarioConfig) -> tuple[dict[str, Any], dict[str, Any]]:
+    """(controller, perception) config sections of a scenario's episodes."""
+    perturb = to_dict(sc.perturb)
+    if sc.driver != "autopilot":  # on-policy: the CNN drives
+        perception = {"kind": "cnn", "checkpoint": sc.checkpoint}
+        return {"kind": sc.driver, "perturb": perturb}, perception
+    autopilot = {
+        "zigzag_amplitude_m": sc.wander_m,
+        "zigzag_period_s": sc.wander_period_s,
+        "lane_hop_period_s": sc.lane_hop_period_s,
+        "lane_change": sc.lane_change,
+        "headway_s": sc.headway_s,
+    }
+    return {"kind": "autopilot", "autopilot": autopilot, "perturb": perturb}, {}
+
+
 def episodes(cfg: CollectConfig) -> list[Episode]:
     """Every episode of the collection, in order, each with its resolved run config."""
     out: list[Episode] = []
-    for track in cfg.tracks:
+    for track in track_list(cfg.tracks):
+        road = road_from_net(resolve_network(track))
         for name, sc in cfg.scenarios.items():
+            controller, perception = _controller(sc)
             for k in range(sc.runs_per_track):
                 seed = cfg.seed + len(out)
                 rng = np.random.default_rng(seed)
@@ -141,19 +193,11 @@ def episodes(cfg: CollectConfig) -> list[Episode]:
                         },
                         "host": {
                             "max_speed_kmh": vmax,
-                            "start_s_m": float(rng.uniform(0, 2000)),
+                            "start_s_m": _start_s(road, rng, sc.duration_s),
                             "start_lane": sc.start_lanes[k % len(sc.start_lanes)],
                         },
-                        "controller": {
-                            "kind": "autopilot",
-                            "autopilot": {
-                                "zigzag_amplitude_m": sc.wander_m,
-                                "zigzag_period_s": sc.wander_period_s,
-                                "lane_hop_period_s": sc.lane_hop_period_s,
-                                "lane_change": sc.lane_change,
-                                "headway_s": sc.headway_s,
-                            },
-                        },
+                        "controller": controller,
+                        "perception": perception,
                         "output": {"plot": False},
                     }
                 )
@@ -190,6 +234,7 @@ def agent_view(snap: Snapshot, viewer: VehicleState) -> Snapshot:
 # renderer finds its code and tables in the caches instead of SUMO's (Snapshots are frozen,
 # so a frame drawn later is the same frame).
 RENDER_BATCH = 64
+OFF_ROAD_KEEP_M = 1.5  # m beyond the carriageway's edge: frames stop there (half a car off)
 
 
 class FrameRecorder:
@@ -213,7 +258,7 @@ class FrameRecorder:
 
     def record(self, snap: Snapshot, truth: GroundTruth, car, command) -> None:
         self.steps += 1
-        if snap.host is None or self.steps % self.cfg.frame_every:
+        if snap.host is None or self.steps % self.cfg.frame_every or self._off_road(snap):
             return
         if self.cfg.randomise and snap.t_s >= self.next_look_s:
             self.appearance = random_appearance(self.rng)
@@ -222,6 +267,14 @@ class FrameRecorder:
         self._pending.append((snap, self.appearance, labels))
         if len(self._pending) >= RENDER_BATCH:
             self.finish()
+
+    def _off_road(self, snap: Snapshot) -> bool:
+        """The Host's centre more than OFF_ROAD_KEEP_M beyond the carriageway (an on-policy
+        episode can leave the road): no frame, its labels describe no road in view."""
+        i = int(self.road.index(snap.host.s_m))
+        d = snap.host.d_m
+        left, right = self.road.left_border_m[i], self.road.right_border_m[i]
+        return not right - OFF_ROAD_KEEP_M <= d <= left + OFF_ROAD_KEEP_M
 
     def finish(self) -> None:
         """Render and store every frame time recorded so far."""
@@ -246,6 +299,16 @@ class FrameRecorder:
             t_s=snap.t_s,
         )
         self.frames += 1
+
+
+def networks(cfg: CollectConfig) -> list[dict[str, str]]:
+    """The manifest's record of the networks a collection drives on, with the role each one's
+    builder gave it (training refuses data from a network that is not "train")."""
+    out = []
+    for track in track_list(cfg.tracks):
+        path = resolve_network(track)
+        out.append({"name": track, "file": str(path), "role": network_role(path)})
+    return out
 
 
 def _finished(out: Path) -> dict[str, Any]:
@@ -279,7 +342,11 @@ def collect(cfg: CollectConfig, out: str | Path, *, progress: bool = True) -> Pa
         camera=to_dict(cfg.camera),
         appearance=appearance,
         seed=cfg.seed,
-        settings={"collect_config": to_dict(cfg), "episodes": [e.key for e in plan]},
+        settings={
+            "collect_config": to_dict(cfg),
+            "episodes": [e.key for e in plan],
+            "networks": networks(cfg),
+        },
         resume=out.is_dir() and any(out.iterdir()),
     )
     todo = [ep for ep in plan if ep.key not in set(done["episodes"])]

@@ -10,6 +10,7 @@ import pytest
 
 from cosim.collect import (
     AGENT_VIEW_SUFFIX,
+    OFF_ROAD_KEEP_M,
     FrameRecorder,
     agent_view,
     collect,
@@ -201,3 +202,44 @@ def test_frames_drawn_in_batches_are_the_frames_drawn_at_once(tmp_path, monkeypa
     assert files and files == sorted(p.name for p in batched.glob("frames_*.npy"))
     for name in files:
         assert (at_once / name).read_bytes() == (batched / name).read_bytes()
+
+
+@pytest.mark.slow
+def test_an_on_policy_collection_labels_what_the_cnn_drove_into(tmp_path) -> None:
+    """DAgger's data: the shipped CNN drives through A1-A8, with steering pulses, and every
+    frame is labelled with the truth; the manifest records the network and its role."""
+    from cosim.perception.training.store import read_labels, read_manifest
+
+    cfg = load_collect_config(
+        None,
+        [
+            "tracks=[oval]",
+            "frame_every=3",
+            "camera={width_px: 64, height_px: 48}",
+            "scenarios={cnn: {duration_s: 6, agents: 4, driver: a1a8,"
+            " checkpoint: models/compact.pt, perturb: {every_s: 2, steer: 0.3}}}",
+        ],
+    )
+    (episode,) = episodes(cfg)
+    assert episode.run.controller.kind == "a1a8" and episode.run.perception.kind == "cnn"
+    assert episode.run.controller.perturb.every_s == 2
+    out = collect(cfg, tmp_path / "data", progress=False)
+    manifest = read_manifest(out)
+    assert manifest["networks"] == [
+        {"name": "oval", "file": manifest["networks"][0]["file"], "role": "train"}
+    ]
+    labels = read_labels(out)
+    # 6 s at 30 Hz, every 3rd step: 60 frame times, less those with the Host off the road
+    # (1.5 m beyond the 6 m half-width of oval's carriageway).
+    assert 30 <= manifest["count"] == len(labels["angle"]) <= 60
+    assert np.abs(labels["to_middle"]).max() <= 6.0 + OFF_ROAD_KEEP_M
+    # The pulses pushed the Host off its lane centre: the labels see it (ground truth).
+    assert np.ptp(labels["to_middle"]) > 0.3
+
+
+def test_collecting_on_an_evaluation_network_is_recorded_as_such() -> None:
+    from cosim.collect import networks
+
+    cfg = load_collect_config(None, ["tracks=[test, oval, external/highway_loop]"])
+    roles = {n["name"]: n["role"] for n in networks(cfg)}
+    assert roles == {"test": "test", "oval": "train", "external/highway_loop": "external"}

@@ -47,7 +47,10 @@ def tiny_data(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """16 random 30×40 frames with random in-range labels."""
     root = tmp_path_factory.mktemp("data") / "tiny"
     rng = np.random.default_rng(0)
-    with DatasetWriter(root, height=30, width=40, shard_size=6, seed=0) as w:
+    networks = [{"name": "t", "file": "t.net.xml", "role": "train"}]
+    with DatasetWriter(
+        root, height=30, width=40, shard_size=6, seed=0, settings={"networks": networks}
+    ) as w:
         for i in range(16):
             labels = {n: float(rng.uniform(-0.3, 0.3)) for n in LABEL_NAMES}
             labels |= {n: float(rng.uniform(0, 75)) for n in ("d1", "d2", "d3", "dist_ll")}
@@ -211,3 +214,30 @@ def test_deepdriving14_evaluation_maps_dists(tiny_data: Path, tmp_path: Path) ->
     )
     assert done.returncode == 0, done.stderr
     assert "d1 " in done.stdout and "to_middle" not in done.stdout
+
+
+def test_training_refuses_data_from_evaluation_networks(tiny_data: Path, tmp_path: Path) -> None:
+    networks = {"eval": [{"name": "test", "file": "x", "role": "test"}], "unrecorded": None}
+    for name, nets in networks.items():
+        root = tmp_path / name
+        settings = {"networks": nets} if nets else {}
+        with DatasetWriter(root, height=30, width=40, seed=0, settings=settings) as w:
+            w.append(np.zeros((30, 40, 3), np.uint8), dict.fromkeys(LABEL_NAMES, 0.0),
+                     track="t", scenario="s", t_s=0.0)  # fmt: skip
+        with pytest.raises(ValueError, match="only training networks|does not record"):
+            train(TrainConfig(**TINY), [tiny_data, root], tmp_path / f"run_{name}")
+        assert not (tmp_path / f"run_{name}").exists()
+
+
+def test_two_datasets_train_as_one(tiny_data: Path, tmp_path: Path) -> None:
+    """Rounds of collection aggregate: the frames of both folders, in order."""
+    from cosim.perception.training.dataset import FrameDataset
+
+    both = FrameDataset([tiny_data, tiny_data], "paper5")
+    one = FrameDataset(tiny_data, "paper5")
+    assert len(both) == 2 * len(one) == both.manifest["count"]
+    assert np.array_equal(both.frame(len(one) + 3), one.frame(3))
+    assert np.array_equal(both.targets[len(one) :], one.targets)
+    final = train(TrainConfig(**TINY), [tiny_data, tiny_data], tmp_path / "run")
+    meta = load_checkpoint(final)[1]
+    assert [p["count"] for p in meta["manifest"]["parts"]] == [16, 16]

@@ -39,6 +39,7 @@ class Appearance:
     sky_horizon_bgr: BGR = (232, 218, 200)  # pale haze at the horizon; far ground fades to it
     grass_bgr: BGR = (60, 125, 75)  # mown verge
     shoulder_bgr: BGR = (105, 125, 135)  # gravel strip beyond the asphalt
+    shoulder_m: float = 1.5  # m, its width beyond each carriageway edge (SUMO has none)
     road_bgr: BGR = (92, 92, 92)  # dry asphalt
     marking_bgr: BGR = (235, 235, 235)  # white paint
     marking_alpha: float = 1.0  # 1 = fresh paint, lower = worn (mixed into the asphalt colour)
@@ -67,6 +68,8 @@ class Appearance:
             raise ValueError("marking_alpha and haze must lie in [0, 1]")
         if min(self.marking_width_m, self.haze_distance_m, self.vehicle_height_m) <= 0:
             raise ValueError("marking_width_m, haze_distance_m and vehicle_height_m must be > 0")
+        if self.shoulder_m < 0:
+            raise ValueError("shoulder_m must be >= 0")
         if not 0.0 <= self.dash_missing_fraction <= 1.0:
             raise ValueError("dash_missing_fraction must lie in [0, 1]")
 
@@ -138,6 +141,7 @@ def random_appearance(seed: int | np.random.Generator | None = None) -> Appearan
         blur_sigma_px=float(rng.choice([0.0, rng.uniform(0.3, 1.0)])),
         noise_sigma=float(rng.uniform(0.0, 6.0)),
         noise_seed=int(rng.integers(0, 2**31)),
+        shoulder_m=float(rng.uniform(0.3, 3.0)),  # drawn last: a seed keeps its other draws
     )
 
 

@@ -45,7 +45,7 @@ from cosim.road.road import Road
 from cosim.sim.state import VehicleState
 
 SHIFT = 4  # fractional bits of the fixed-point vertices given to OpenCV (1/16 px)
-SHOULDER_M = 1.5  # m, gravel strip beyond each carriageway edge
+SHOULDER_M = Appearance().shoulder_m  # m, the default gravel strip beyond each edge
 EDGE_INSET_M = 0.1  # m, gap between the carriageway edge and its solid edge line
 DASH_M = 3.0  # m, painted part of a dashed lane line
 DASH_PERIOD_M = 12.0  # m, dash + gap (3 m / 9 m, a common highway pattern)
@@ -77,6 +77,7 @@ _TO_RIGHT = np.array([1.0, 1, 1, 1, 0, 0, 0, 0])  # which of the 8 lines hang on
 _LINE_OFFSET_M = np.array([-SHOULDER_M, 0.0, EDGE_INSET_M, EDGE_INSET_M, -EDGE_INSET_M,
                            -EDGE_INSET_M, 0.0, SHOULDER_M])  # fmt: skip
 _PAINT = np.array([0.0, 0, 0, 1, -1, 0, 0, 0])  # the inner sides of the two edge lines
+_SHOULDER = np.array([-1.0, 0, 0, 0, 0, 0, 0, 1])  # the outer sides of the two shoulders
 _DASH_END = [0, 1, 1, 0]  # a dash quad's corners: first, last, last, first end sample
 _DASH_SIDE = np.array([-0.5, -0.5, 0.5, 0.5])  # ... right, right, left, left of its centre
 
@@ -308,6 +309,8 @@ def draw_ground(
     px_m = 1.0 / abs(spec.G[0, 1])  # metres per raster px at w = 1 (w scales it)
     paint = np.maximum(look.marking_width_m, ab[:, 2] * px_m)
     d = smp[:, 5:] + paint[:, None] * _PAINT
+    if look.shoulder_m != SHOULDER_M:  # the marks hold the default width
+        d += (look.shoulder_m - SHOULDER_M) * _SHOULDER
     P = ab[:, None, :3] + d[:, :, None] * ab[:, None, 3:]  # (K, 8, 3)
 
     start, clip = 0, False

@@ -15,6 +15,7 @@ from cosim.config.io import build, load_yaml, param, with_overrides
 from cosim.controller.a1a8 import A1A8Params
 from cosim.controller.autopilot import AutopilotParams
 from cosim.controller.deepdriving import DeepDrivingParams
+from cosim.controller.perturb import PerturbParams
 from cosim.controller.registry import DriverKind
 from cosim.sensing.affordance import IndicatorNoise
 from cosim.sensing.opponents import OPPONENTS_RANGE_M, SensorNoise
@@ -65,6 +66,9 @@ class ControllerConfig:
     deepdriving: DeepDrivingParams = param(
         DeepDrivingParams(), "Chen et al.'s controller (cosim.controller.deepdriving)"
     )
+    perturb: PerturbParams = param(
+        PerturbParams(), "steering pulses added to the driver's command (on-policy collection)"
+    )
 
     @property
     def params(self) -> object:
@@ -114,7 +118,9 @@ class OutputConfig:
 class RunConfig:
     network: str = param("test", "a shipped track name or a path to any SUMO .net.xml")
     route: tuple[str, ...] = param(
-        (), "the Host's route as an edge list; empty = a closed loop found in the network"
+        (),
+        "the Host's route as an edge list; empty = the route the network records (a generated "
+        "open section), else a closed loop found in it",
     )
     laps: float = param(1.0, "laps of the loop (fractions allowed) before the run ends", min=0)
     duration_s: float | None = param(

@@ -24,6 +24,7 @@ import cv2
 from cosim.atomic import atomic_output
 from cosim.bridge import HostPose, SimulationError
 from cosim.controller.base import LaneLayout, Observation
+from cosim.controller.perturb import Perturbed
 from cosim.controller.registry import DRIVERS, make_driver
 from cosim.experiment.config import RunConfig
 from cosim.experiment.recording import Recorder
@@ -107,6 +108,8 @@ def simulate(scene: Scene, recorder: StepRecorder) -> dict:
     # render 0.87 -> 0.51 ms, predict 1.40 -> 0.98 ms at 140x105).
     cv2.setNumThreads(1)
     driver = make_driver(cfg.controller.kind, cfg.controller.params, cfg.seed)
+    if cfg.controller.perturb.every_s > 0:
+        driver = Perturbed(driver, cfg.controller.perturb, cfg.seed)
     perception = make_perception(cfg, road)
     errors = DynamicError(fourteen=DRIVERS[cfg.controller.kind].reads == "deepdriving14")
     video_path = recorder.path("camera.mp4") if cfg.output.video else None

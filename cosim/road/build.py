@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cosim.road.net import find_loop, load_net, validate_route
+from cosim.road.net import find_loop, load_net, recorded_route, validate_route
 from cosim.road.road import (
     CURVATURE_WINDOW_M,
     HEADING_WINDOW_M,
@@ -290,7 +290,8 @@ def road_from_centreline(
 
 
 def road_from_net(net_path: str | Path, route: tuple[str, ...] = (), *, ds_m: float = 1.0) -> Road:
-    """The carriageway along `route` (or a closed loop found in the net) of a SUMO network.
+    """The carriageway along `route` of a SUMO network: the given edges, else the route the net
+    records (cosim.road.net.recorded_route), else a closed loop found in it.
 
     Built once per (file version, route, spacing) in a process and shared read-only: a
     collection or sweep runs many episodes on each network, and everything cached per Road
@@ -318,8 +319,9 @@ def _cached_road(path: str, mtime_ns: int, size: int, route: tuple[str, ...], ds
 
 def _build_from_net(net_path: str, route: tuple[str, ...], ds_m: float) -> Road:
     net = load_net(net_path)
+    route = tuple(route) or recorded_route(net)
     if route:
-        closed = validate_route(net, tuple(route))
+        closed = validate_route(net, route)
     else:
         route, closed = find_loop(net), True
     edges = [net.getEdge(e) for e in route]

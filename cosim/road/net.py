@@ -43,6 +43,27 @@ def resolve_network(name_or_path: str | Path) -> Path:
     )
 
 
+def network_role(net_path: str | Path) -> str:
+    """The role a network's builder recorded (`cosim.role` on an edge: "train" for the training
+    tracks and the generated training networks; "test", "eval", ... otherwise); a network made
+    elsewhere records none: "external". Only "train" networks may enter training data."""
+    for edge in load_net(net_path).getEdges(withInternal=False):
+        role = edge.getParam("cosim.role")
+        if role:
+            return role
+    return "external"
+
+
+def recorded_route(net) -> tuple[str, ...]:
+    """The route a network's builder recorded for it (`cosim.route` on an edge: the edge ids,
+    space-separated), or () - an open section names its main line this way."""
+    for edge in net.getEdges(withInternal=False):
+        route = edge.getParam("cosim.route")
+        if route:
+            return tuple(route.split())
+    return ()
+
+
 @lru_cache(maxsize=8)
 def _read(path: str, mtime: float):
     return sumolib.net.readNet(path, withInternal=True)

@@ -7,7 +7,6 @@ the writer and the readers are cosim.perception.training.store.
 
 from __future__ import annotations
 
-import os
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
@@ -18,22 +17,38 @@ from torch.utils.data import Dataset, Sampler
 
 from cosim.perception.inputs import Normaliser
 from cosim.perception.targets import encode
-from cosim.perception.training.store import read_labels, read_manifest
+from cosim.perception.training.store import (
+    Roots,
+    as_roots,
+    combined_manifest,
+    read_labels,
+    read_manifest,
+)
+
+
+def _shards(roots: Roots) -> list[tuple[Path, int]]:
+    """(shard file, frame count) of every shard of the datasets, in order."""
+    return [
+        (root / s["file"], int(s["count"]))
+        for root in as_roots(roots)
+        for s in read_manifest(root)["shards"]
+    ]
 
 
 def channel_stats(
-    root: str | os.PathLike[str], max_frames: int = 2000, seed: int = 0
+    roots: Roots, max_frames: int = 2000, seed: int = 0
 ) -> tuple[list[float], list[float]]:
     """Per-channel (mean, std) of the pixels on the 0..1 scale over up to max_frames frames."""
-    manifest = read_manifest(root)
+    shards = _shards(roots)
+    count = sum(n for _, n in shards)
     rng = np.random.default_rng(seed)
     total = np.zeros(3)
     total_sq = np.zeros(3)
     n = 0
-    for s in manifest["shards"]:
-        frames = np.load(Path(root) / s["file"], mmap_mode="r")
-        take = max(1, round(max_frames * s["count"] / max(1, manifest["count"])))
-        idx = np.sort(rng.choice(s["count"], size=min(take, s["count"]), replace=False))
+    for path, shard_count in shards:
+        frames = np.load(path, mmap_mode="r")
+        take = max(1, round(max_frames * shard_count / max(1, count)))
+        idx = np.sort(rng.choice(shard_count, size=min(take, shard_count), replace=False))
         for chunk in np.array_split(idx, max(1, len(idx) // 64)):  # bounded memory
             x = np.asarray(frames[chunk], dtype=np.float32) / 255.0
             total += x.sum(axis=(0, 1, 2), dtype=np.float64)
@@ -42,6 +57,17 @@ def channel_stats(
     mean = total / n
     std = np.sqrt(np.maximum(total_sq / n - mean * mean, 1e-12))
     return mean.tolist(), std.tolist()
+
+
+def _labels(roots: tuple[Path, ...]) -> dict[str, np.ndarray]:
+    """The datasets' label tables as one, shard numbers counted across them."""
+    tables = [read_labels(root) for root in roots]
+    if len(tables) == 1:
+        return tables[0]
+    offsets = np.cumsum([0] + [len(read_manifest(r)["shards"]) for r in roots[:-1]])
+    out = {k: np.concatenate([t[k] for t in tables]) for k in tables[0]}
+    out["shard"] = np.concatenate([t["shard"] + o for t, o in zip(tables, offsets)])
+    return out
 
 
 def split_indices(
@@ -86,7 +112,8 @@ class IterationBatches(Sampler[list[int]]):
 
 
 class FrameDataset(Dataset):
-    """(image 3×h×w float32 normalised, target (14,) float32) pairs from a dataset folder.
+    """(image 3×h×w float32 normalised, target (14,) float32) pairs from one dataset folder or
+    several read as one, in order (rounds of collection aggregated).
 
     Shards are memory-mapped lazily in each process (DataLoader workers included). `indices`
     selects a subset; `labels` holds the physical labels of that subset.
@@ -94,7 +121,7 @@ class FrameDataset(Dataset):
 
     def __init__(
         self,
-        root: str | os.PathLike[str],
+        roots: Roots,
         indicator_set: str,
         *,
         input_size: Sequence[int] | None = None,
@@ -102,21 +129,20 @@ class FrameDataset(Dataset):
         std: Sequence[float] = (1.0, 1.0, 1.0),
         indices: Sequence[int] | np.ndarray | None = None,
     ) -> None:
-        self.root = Path(root)
-        self.manifest = read_manifest(self.root)
+        self.roots = as_roots(roots)
+        self.manifest = combined_manifest(self.roots)
         want = (self.manifest["height"], self.manifest["width"], 3)
-        for s in self.manifest["shards"]:
-            path = self.root / s["file"]
+        self.shard_files = [path for path, _ in _shards(self.roots)]
+        for path, count in _shards(self.roots):
             try:
                 shard = np.load(path, mmap_mode="r")
             except (OSError, ValueError) as e:
                 raise ValueError(f"{path}: shard unreadable ({type(e).__name__}: {e})") from None
-            if shard.dtype != np.uint8 or shard.shape != (s["count"], *want):
+            if shard.dtype != np.uint8 or shard.shape != (count, *want):
                 raise ValueError(
-                    f"{path}: {shard.dtype} {shard.shape}, manifest says "
-                    f"uint8 {(s['count'], *want)}"
+                    f"{path}: {shard.dtype} {shard.shape}, manifest says uint8 {(count, *want)}"
                 )
-        table = read_labels(self.root)
+        table = _labels(self.roots)
         self.indices = np.arange(self.manifest["count"]) if indices is None else np.asarray(indices)
         self.shard = table["shard"][self.indices]
         self.index = table["index"][self.indices]
@@ -132,9 +158,7 @@ class FrameDataset(Dataset):
     def frame(self, i: int) -> np.ndarray:
         """The stored uint8 H×W×3 BGR frame of item i (a read-only memory-mapped view)."""
         if self._shards is None:
-            self._shards = [
-                np.load(self.root / s["file"], mmap_mode="r") for s in self.manifest["shards"]
-            ]
+            self._shards = [np.load(path, mmap_mode="r") for path in self.shard_files]
         return self._shards[self.shard[i]][self.index[i]]
 
     def __getitem__(self, i: int) -> tuple[torch.Tensor, torch.Tensor]:

@@ -15,7 +15,7 @@ from __future__ import annotations
 import csv
 import json
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -275,3 +275,60 @@ def read_labels(root: str | os.PathLike[str]) -> dict[str, np.ndarray]:
     except ValueError as e:  # a short row or a non-number
         raise ValueError(f"{root / LABELS}: malformed table ({e})") from None
     return out
+
+
+Roots = str | os.PathLike[str] | Sequence[str | os.PathLike[str]]
+
+
+def as_roots(roots: Roots) -> tuple[Path, ...]:
+    """One dataset folder or several (training aggregates rounds of collection) as paths."""
+    if isinstance(roots, (str, os.PathLike)):
+        return (Path(roots),)
+    return tuple(Path(r) for r in roots)
+
+
+def combined_manifest(roots: Roots) -> dict[str, Any]:
+    """The manifest of one dataset, or of several read as one (their frames in folder order):
+    the first one's frame size, channel order and camera, which every other must share, the
+    total count, every part's networks, and the parts' own identities."""
+    paths = as_roots(roots)
+    manifests = [read_manifest(p) for p in paths]
+    if len(manifests) == 1:
+        return manifests[0]
+    first = manifests[0]
+    for path, m in zip(paths[1:], manifests[1:]):
+        for key in ("height", "width", "channel_order", "camera"):
+            if m.get(key) != first.get(key):
+                raise ValueError(f"{path}: its {key} differs from that of {paths[0]}")
+    networks = [n for m in manifests for n in m.get("networks", [])]
+    return {
+        **{k: first[k] for k in ("format", "version", "height", "width", "channel_order")},
+        "camera": first.get("camera"),
+        "count": sum(m["count"] for m in manifests),
+        "networks": list({json.dumps(n, sort_keys=True): n for n in networks}.values()),
+        "parts": [
+            {"root": str(p), **{k: m.get(k) for k in ("count", "tracks", "scenarios", "seed")}}
+            for p, m in zip(paths, manifests)
+        ],
+    }
+
+
+def check_training_networks(roots: Roots) -> None:
+    """ValueError unless every dataset records its networks and each has the role "train":
+    evaluation networks (the test track, the variants, external/, eval/) never enter training."""
+    for path in as_roots(roots):
+        manifest = read_manifest(path)
+        networks = manifest.get("networks")
+        if not isinstance(networks, list) or not networks:
+            raise ValueError(
+                f"{path}: the dataset does not record its networks and their roles "
+                "(collected before networks were recorded): collect it again"
+            )
+        for net in networks:
+            if not isinstance(net, dict) or net.get("role") != "train":
+                name = net.get("name") if isinstance(net, dict) else net
+                role = net.get("role") if isinstance(net, dict) else None
+                raise ValueError(
+                    f"{path}: holds frames of network {name!r} (role {role!r}): only training "
+                    "networks may enter training data"
+                )

@@ -40,7 +40,12 @@ from cosim.perception.training.dataset import (
 )
 from cosim.perception.training.evaluate import run_model, smae
 from cosim.perception.training.log import LossLog, append_row, plot_losses, truncate_rows
-from cosim.perception.training.store import read_manifest
+from cosim.perception.training.store import (
+    Roots,
+    as_roots,
+    check_training_networks,
+    combined_manifest,
+)
 
 
 def freeze_for_finetune(model: nn.Module, *, zero: bool) -> list[nn.Parameter]:
@@ -100,12 +105,12 @@ def _check_resumable(
         raise ValueError("cannot resume: the dataset's manifest differs from the checkpoint's")
 
 
-def train(
-    config: TrainConfig, data_dir: str | os.PathLike[str], out_dir: str | os.PathLike[str]
-) -> Path:
-    """Train (or resume training) into out_dir; returns model.pt, or last.pt if stopped early."""
+def train(config: TrainConfig, data: Roots, out_dir: str | os.PathLike[str]) -> Path:
+    """Train (or resume training) into out_dir on one dataset folder or several read as one
+    (rounds of collection aggregated); returns model.pt, or last.pt if stopped early."""
     cfg = config.resolved()
-    data_dir, out_dir = Path(data_dir), Path(out_dir)
+    data_dirs, out_dir = as_roots(data), Path(out_dir)
+    check_training_networks(data_dirs)
     out_dir.mkdir(parents=True, exist_ok=True)
     last_path, val_csv = out_dir / "last.pt", out_dir / "val.csv"
     device = torch.device(
@@ -113,15 +118,15 @@ def train(
     )
     if cfg.num_threads:
         torch.set_num_threads(cfg.num_threads)
-    manifest = read_manifest(data_dir)
+    manifest = combined_manifest(data_dirs)
     used = slots(cfg.indicator_set)
     log = LossLog(out_dir / "loss.csv", [s.name for s in used])
     end = cfg.total_iters
     stop = end if cfg.stop_at_iter is None else min(end, cfg.stop_at_iter)
     if last_path.exists():  # resume exactly where the last checkpoint left off
-        run = _resume(cfg, data_dir, manifest, log, val_csv, last_path, device)
+        run = _resume(cfg, data_dirs, manifest, log, val_csv, last_path, device)
     else:
-        run = _start(cfg, data_dir, manifest, log, val_csv, device)
+        run = _start(cfg, data_dirs, manifest, log, val_csv, device)
     loader, val_set = _data(run, cfg, stop, device)
     slot_idx = [s.index for s in used]
     val_header = ["iteration", "phase", "loss", *[f"mae_{s.name}" for s in used]]
@@ -178,7 +183,7 @@ def train(
 class _Run:
     """One run: what it was built from (recorded in meta) and where it stands (in last.pt)."""
 
-    data_dir: Path
+    data_dirs: tuple[Path, ...]
     manifest: dict[str, Any]
     kwargs: dict[str, Any]  # the model builder's
     mean: list[float]  # per-channel input normalisation
@@ -202,7 +207,7 @@ def _model_kwargs(cfg: TrainConfig) -> dict[str, Any]:
 
 def _start(
     cfg: TrainConfig,
-    data_dir: Path,
+    data_dirs: tuple[Path, ...],
     manifest: dict[str, Any],
     log: LossLog,
     val_csv: Path,
@@ -211,7 +216,7 @@ def _start(
     """A fresh run: normalisation statistics, seeded (or init_from's) weights, no logs."""
     kwargs = _model_kwargs(cfg)
     if cfg.normalisation == "data":
-        mean, std = channel_stats(data_dir, seed=cfg.seed)
+        mean, std = channel_stats(data_dirs, seed=cfg.seed)
     else:
         mean, std = [0.5] * 3, [0.25] * 3
     torch.manual_seed(cfg.seed)
@@ -223,12 +228,12 @@ def _start(
     val_csv.unlink(missing_ok=True)
     model.to(device)
     optimizer = make_optimizer(model, cfg)
-    return _Run(data_dir, manifest, kwargs, mean, std, log, model, optimizer)
+    return _Run(data_dirs, manifest, kwargs, mean, std, log, model, optimizer)
 
 
 def _resume(
     cfg: TrainConfig,
-    data_dir: Path,
+    data_dirs: tuple[Path, ...],
     manifest: dict[str, Any],
     log: LossLog,
     val_csv: Path,
@@ -254,7 +259,7 @@ def _resume(
     model.to(device)
     optimizer = make_optimizer(model, cfg)
     optimizer.load_state_dict(saved["optimizer_state"])
-    fixed = (data_dir, manifest, kwargs, meta["mean"], meta["std"], log)
+    fixed = (data_dirs, manifest, kwargs, meta["mean"], meta["std"], log)
     return _Run(*fixed, model, optimizer, it, phase, state["wall_s"], meta.get("smae", {}), it)
 
 
@@ -264,10 +269,10 @@ def _data(
     """The loader of the batches for iterations run.it..stop-1, and the validation set if any."""
     train_idx, val_idx = split_indices(run.manifest["count"], cfg.val_fraction, seed=cfg.seed)
     common = dict(input_size=cfg.input_size, mean=run.mean, std=run.std)
-    train_set = FrameDataset(run.data_dir, cfg.indicator_set, indices=train_idx, **common)
+    train_set = FrameDataset(run.data_dirs, cfg.indicator_set, indices=train_idx, **common)
     val_set = None
     if len(val_idx):
-        val_set = FrameDataset(run.data_dir, cfg.indicator_set, indices=val_idx, **common)
+        val_set = FrameDataset(run.data_dirs, cfg.indicator_set, indices=val_idx, **common)
     loader = DataLoader(
         train_set,
         batch_sampler=IterationBatches(len(train_set), cfg.batch_size, cfg.seed, run.it, stop),
@@ -298,7 +303,7 @@ def _meta(run: _Run, cfg: TrainConfig, smae_val: Mapping[str, Any] | None = None
         mean=list(run.mean),
         std=list(run.std),
         manifest=run.manifest,
-        data_dir=str(run.data_dir),
+        data_dir=", ".join(str(p) for p in run.data_dirs),
         train_config=config_to_dict(cfg),
         iterations={"scratch": done_scratch, "finetune": run.it - done_scratch},
         smae={**run.smae, **({"val": dict(smae_val)} if smae_val else {})},
