@@ -4,7 +4,8 @@
   runs/<name>/   each point, written atomically by `experiment.run` (cosim.sweeps.backends)
   results.csv    one row per point in grid order, rewritten atomically after each point;
                  a point not run yet has status "pending"
-  sweep.yaml     the resolved sweep (base path, set, grid, point names); base.yaml: base + set
+  sweep.yaml     the resolved sweep (description, base path, set, grid, point names);
+                 base.yaml: base + set
   sweep.log      one line per start, point and end, with the sweep's pid
 A point whose metrics.json exists is finished and never redone (a failed one too, unless
 retry_failed), so a sweep stopped at any moment (kill -9 included) resumes where it stopped;
@@ -186,6 +187,7 @@ def _log(out_dir: Path, text: str) -> None:
 def _save_resolved(sweep: Sweep, out_dir: Path) -> None:
     resolved = {
         "sweep": str(sweep.path.resolve()),
+        "description": sweep.description,
         "base": str(sweep.base) if sweep.base else None,
         "set": sweep.fixed,
         "grid": sweep.grid,

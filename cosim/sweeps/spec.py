@@ -59,6 +59,7 @@ class Sweep:
     grid: dict[str, Any]  # as written: axis -> list of values, or value -> extra overrides
     points: tuple[Point, ...]
     base_config: RunConfig  # base + set, without grid values
+    description: str | None = None
 
     @property
     def axes(self) -> tuple[str, ...]:
@@ -179,7 +180,7 @@ def load_sweep(path: str | Path, overrides: tuple[str, ...] | list[str] = ()) ->
     unknown = [k for k in raw if k not in SWEEP_KEYS]
     if unknown:
         raise ConfigError(f"{path}: {unknown[0]}: unknown key (known: {', '.join(SWEEP_KEYS)})")
-    for key, kind in (("set", Mapping), ("grid", Mapping), ("base", str)):
+    for key, kind in (("set", Mapping), ("grid", Mapping), ("base", str), ("description", str)):
         if raw.get(key) is not None and not isinstance(raw[key], kind):
             raise ConfigError(f"{path}: {key}: expected {'text' if kind is str else 'a mapping'}")
     base = resolve_base(raw["base"], path) if raw.get("base") else None
@@ -218,4 +219,5 @@ def load_sweep(path: str | Path, overrides: tuple[str, ...] | list[str] = ()) ->
         except ConfigError as error:
             raise ConfigError(f"{path}: point {name}: {error}") from None
         points.append(Point(name, values, data))
-    return Sweep(path, base, fixed, grid, tuple(points), base_config)
+    description = " ".join(raw["description"].split()) if raw.get("description") else None
+    return Sweep(path, base, fixed, grid, tuple(points), base_config, description)
