@@ -242,16 +242,22 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("plot", help="figures of results.csv, a loss.csv or an smae.json")
     p.add_argument("path", help="a sweep's results.csv (or its folder), loss.csv, smae.json")
-    p.add_argument("--x", help="results.csv: the x column (default agents.count)")
-    p.add_argument("--y", nargs="+", metavar="METRIC", help="results.csv: one panel each")
+    p.add_argument(
+        "--x", help="results.csv: the x column (default the sweep's first grid key but seed)"
+    )
+    p.add_argument(
+        "--y", nargs="+", metavar="METRIC",
+        help="results.csv: one panel each (its metric columns, or laps_completed)",
+    )  # fmt: skip
     p.add_argument(
         "--group", nargs="*", metavar="KEY",
-        help="results.csv: one line per combination (default network, controller.kind; "
-        "none given: one line)",
+        help="results.csv: one series per combination (default the other grid keys but seed; "
+        "none given: one series)",
     )  # fmt: skip
     p.add_argument(
         "--spread", choices=("minmax", "sd", "none"), default="minmax",
-        help="results.csv: the band around each mean (default min-max over the rest)",
+        help="results.csv: each run as a dot (bars) or the min-max band (lines); sd adds "
+        "±1 sd whiskers / makes the band ±1 sd",
     )  # fmt: skip
     p.add_argument("--svg", action="store_true", help="also write SVG")
     p.set_defaults(func=cmd_plot)
