@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from cosim.cli import main
-from cosim.plots import plot_path
+from cosim.plots import plot_path, results_figures
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 HEADER = [
@@ -64,6 +64,22 @@ def test_default_figures_of_results_csv(tmp_path, capsys) -> None:
     assert _is_png(tmp_path / "damage.png") and _is_png(tmp_path / "contacts.png")
     printed = capsys.readouterr().out.split()
     assert printed == [str(tmp_path / "damage.png"), str(tmp_path / "contacts.png")]
+
+
+def test_results_csv_alone_takes_its_axes_from_the_header(tmp_path) -> None:
+    """No sweep.yaml or base.yaml beside it: x is the first grid column, the laps driven."""
+    figures = dict(results_figures(_results(tmp_path)))
+    assert list(figures) == ["damage", "contacts"]
+    damage = figures["damage"].axes
+    assert [ax.get_title() for ax in damage] == [
+        "Host damage", "Agents' damage", "laps driven", "Host mean speed"
+    ]  # fmt: skip
+    labels = [line.get_label() for line in damage[0].get_lines()]
+    assert labels == ["test · A1–A8", "test · DeepDriving", "test_4lane · A1–A8",
+                      "test_4lane · DeepDriving"]  # fmt: skip
+    caption = figures["damage"].texts[-1].get_text().replace("\n", " ")
+    assert "n = 1–2 runs per point (seeds 0, 1)" in caption
+    assert "not shown: 1 failed, 1 pending of 24 points" in caption
 
 
 def test_options_choose_axes_grouping_and_svg(tmp_path) -> None:

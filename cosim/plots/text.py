@@ -101,8 +101,9 @@ def facet(layout: Layout, text: str) -> str:
 
 
 def figure_title(table: Table, what: str, x: str) -> str:
-    head = table.description or f"{table.path.parent.name}: against {x}"
-    return f"{head[:1].upper()}{head[1:]} — {what}"
+    if table.description:
+        return f"{table.description[:1].upper()}{table.description[1:]} — {what}"
+    return f"{what[:1].upper()}{what[1:]} against {short(x)} — {table.path.parent.name}"
 
 
 def _listing(values: Sequence[str]) -> str:
