@@ -2,7 +2,7 @@
 # variants and the tight reverse bends, A1-A8 against the DeepDriving baseline, three seeds:
 # 5 x 4 x 2 x 3 = 120 one-lap runs.
 #   cosim sweep experiments/density_sweep.yaml --out runs/density --workers 2
-#   cosim plot runs/density/results.csv          # damage.png, contacts.png
+#   cosim plot runs/density/results.csv          # damage.png, contacts.png, dmae.png
 description: damage and contacts against traffic density, four tracks, two controllers
 base: quickstart.yaml
 set:

@@ -4,6 +4,7 @@
 # D3 5.450 m). The axis value is the multiple k: std = k x Table 1. A Gaussian's mean absolute
 # error is 0.80 std, so k = 1.25 reproduces Table 1's MAE. Five levels x five seeds = 25 runs:
 #   cosim sweep experiments/noise_sweep.yaml --out runs/noise --workers 2
+#   cosim plot runs/noise/results.csv            # damage.png, contacts.png, dmae.png
 description: A1-A8 contacts against perception noise (multiples of the paper's Table 1 errors)
 base: a1a8_oracle.yaml
 set:

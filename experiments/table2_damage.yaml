@@ -2,7 +2,7 @@
 # paper's A1-A8 (five indicators + opponents sensor) against the DeepDriving baseline (Chen et
 # al.: fourteen indicators, no sensor), ten seeds each. Paper: AlexNet+14 413 points, CNN5 0.
 #   cosim sweep experiments/table2_damage.yaml --out runs/table2
-#   cosim plot runs/table2/results.csv --x controller.kind --y damage_host damage_agents
+#   cosim plot runs/table2/results.csv          # damage.png, contacts.png, dmae.png
 # Speeds as in the paper: the Host is capped at 74 km/h; the shipped Agent profiles drive at
 # most maxSpeed 20 m/s = 72 km/h (cosim/data/behaviours.yaml).
 description: Table 2, damage of A1-A8 vs the DeepDriving baseline on the test track

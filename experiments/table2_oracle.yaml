@@ -1,6 +1,7 @@
 # Table 2 with ground-truth indicators: what each controller does without perception error
 # (table2_damage.yaml's setting, perception.kind oracle).
 #   cosim sweep experiments/table2_oracle.yaml --out runs/table2_oracle
+#   cosim plot runs/table2_oracle/results.csv
 description: Table 2 on ground truth, A1-A8 vs the DeepDriving baseline on the test track
 base: quickstart.yaml
 set:

@@ -7,6 +7,7 @@
 # The shipped compact networks stand in for AlexNet+ here; with AlexNet+ checkpoints trained on
 # a GPU (experiments/train_alexnet_plus.yaml) point perception.checkpoint at them instead.
 #   cosim sweep experiments/table3_dmae.yaml --out runs/table3
+#   cosim plot runs/table3/results.csv
 description: Table 3, dMAE of the five-indicator CNN (A1-A8) and the fourteen (DeepDriving)
 base: quickstart.yaml
 set:
