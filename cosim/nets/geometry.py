@@ -148,16 +148,23 @@ def geometry(spec: TrackSpec) -> tuple[Segment, ...]:
 
 def check_clearance(spec: TrackSpec) -> None:
     s, pts = _samples(spec, 4.0)
-    total = length_m(spec)
-    ds = np.abs(s[:, None] - s[None, :])
-    ds = np.minimum(ds, total - ds)
+    check_line_clearance(s, pts, spec.road_width_m + _GRASS_M, loop_m=length_m(spec))
+
+
+def check_line_clearance(
+    s_m: np.ndarray, pts: np.ndarray, need_m: float, loop_m: float | None = None
+) -> None:
+    """Raise ValueError where two parts of a line (points more than _CLEARANCE_WINDOW_M apart
+    along it, s_m wrapping at loop_m on a loop) come within need_m of each other."""
+    ds = np.abs(s_m[:, None] - s_m[None, :])
+    if loop_m is not None:
+        ds = np.minimum(ds, loop_m - ds)
     dist = np.hypot(pts[:, None, 0] - pts[None, :, 0], pts[:, None, 1] - pts[None, :, 1])
-    need = spec.road_width_m + _GRASS_M
-    bad = np.argwhere((ds > _CLEARANCE_WINDOW_M) & (dist < need))
+    bad = np.argwhere((ds > _CLEARANCE_WINDOW_M) & (dist < need_m))
     if len(bad):
         i, j = bad[0]
         raise ValueError(
-            f"the track passes within {dist[i, j]:.1f} m of itself (need {need:g} m) "
+            f"the track passes within {dist[i, j]:.1f} m of itself (need {need_m:g} m) "
             f"near ({pts[i][0]:.0f}, {pts[i][1]:.0f}) and "
             f"({pts[j][0]:.0f}, {pts[j][1]:.0f})"
         )
@@ -176,9 +183,15 @@ def min_radius_m(spec: TrackSpec) -> float:
 
 
 def _samples(spec: TrackSpec, spacing_m: float) -> tuple[np.ndarray, np.ndarray]:
+    return sample_segments(geometry(spec), spacing_m)
+
+
+def sample_segments(
+    segments: tuple[Segment, ...], spacing_m: float
+) -> tuple[np.ndarray, np.ndarray]:
     """(s_m, points) from s = 0, at most spacing_m apart, segment starts included, no end."""
     s_all, p_all, s0 = [], [], 0.0
-    for g in geometry(spec):
+    for g in segments:
         n = max(1, math.ceil(g.length_m / spacing_m - 1e-9))
         s = np.arange(n) * (g.length_m / n)
         s_all.append(s0 + s)
@@ -193,12 +206,17 @@ def centreline(spec: TrackSpec, spacing_m: float = 1.0) -> np.ndarray:
 
 
 def point_at(spec: TrackSpec, s_m: float) -> np.ndarray:
-    s = s_m % length_m(spec)
-    for g in geometry(spec):
+    return point_on(geometry(spec), s_m % length_m(spec))
+
+
+def point_on(segments: tuple[Segment, ...], s_m: float) -> np.ndarray:
+    """The point at arc length s_m (0 <= s_m <= the total) along consecutive segments."""
+    s = s_m
+    for g in segments:
         if s <= g.length_m:
             return g.point(s)
         s -= g.length_m
-    return geometry(spec)[-1].point(geometry(spec)[-1].length_m)
+    return segments[-1].point(segments[-1].length_m)
 
 
 def project(spec: TrackSpec, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
