@@ -16,6 +16,7 @@ import re
 import subprocess
 import tempfile
 import xml.etree.ElementTree as ET
+from collections.abc import Callable
 from dataclasses import asdict
 from pathlib import Path
 
@@ -234,8 +235,9 @@ def run_netconvert(plain: tuple[Path, Path, Path], out: Path, header: str) -> Pa
     return out
 
 
-def check_joins(net: Path) -> None:
-    """Each connected lane must end exactly where the lane it leads to starts."""
+def check_joins(net: Path, step_m: Callable[[str, str], float] | None = None) -> None:
+    """Each connected lane must end where the lane it leads to starts: exactly, or step_m(from
+    lane id, to lane id) to the side where the builder changes the lane's offset (width)."""
     root = ET.parse(net).getroot()
     shape = {ln.get("id"): ln.get("shape").split() for ln in root.iter("lane")}
     for c in root.iter("connection"):
@@ -244,8 +246,9 @@ def check_joins(net: Path) -> None:
         a_id, b_id = f"{c.get('from')}_{c.get('fromLane')}", f"{c.get('to')}_{c.get('toLane')}"
         a = np.array(shape[a_id][-1].split(","), dtype=float)
         b = np.array(shape[b_id][0].split(","), dtype=float)
-        if np.hypot(*(a - b)) > _JOIN_TOL_M:
+        want = step_m(a_id, b_id) if step_m is not None else 0.0
+        if abs(np.hypot(*(a - b)) - want) > _JOIN_TOL_M:
             raise RuntimeError(
                 f"{net.name}: lane {a_id} ends {np.hypot(*(a - b)):.3f} m "
-                f"from the start of the lane it leads to, {b_id}"
+                f"from the start of the lane it leads to, {b_id} (want {want:.3f} m)"
             )
