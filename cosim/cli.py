@@ -64,6 +64,29 @@ def cmd_nets_external(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_nets_random(args: argparse.Namespace) -> int:
+    from cosim.nets.random import build_set
+
+    for path in build_set(args.count, args.seed, Path(args.out), args.role, not args.no_figure):
+        print(path)
+    return 0
+
+
+def cmd_nets_eval(args: argparse.Namespace) -> int:
+    from cosim.nets.random import build_eval
+
+    for path in build_eval(Path(args.out)):
+        print(path)
+    return 0
+
+
+def _natural(text: str) -> int:
+    """argparse type: an integer >= 0."""
+    if not text.isdigit():
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer >= 0")
+    return int(text)
+
+
 def cmd_gallery(args: argparse.Namespace) -> int:
     from cosim.experiment.gallery import write_gallery
 
@@ -214,6 +237,19 @@ def build_parser() -> argparse.ArgumentParser:
     p = nets.add_parser("external", help="rebuild sumo_nets/external/ (OSM-format highways)")
     p.add_argument("--out", default="sumo_nets/external")
     p.set_defaults(func=cmd_nets_external)
+    p = nets.add_parser(
+        "random", help="procedural networks: DIR/<name>.net.xml, networks.json, networks.png"
+    )
+    p.add_argument("--count", type=_natural, required=True, help="how many networks")
+    p.add_argument("--seed", type=_natural, default=0, help="network k has seed SEED + k")
+    p.add_argument("--out", required=True, help="folder for the networks")
+    p.add_argument("--role", choices=("train", "eval"), default="train",
+                   help="the seed stream (eval: reserved for evaluation)")  # fmt: skip
+    p.add_argument("--no-figure", action="store_true", help="skip networks.png")
+    p.set_defaults(func=cmd_nets_random)
+    p = nets.add_parser("eval", help="rebuild sumo_nets/eval/ (the shipped evaluation networks)")
+    p.add_argument("--out", default="sumo_nets/eval")
+    p.set_defaults(func=cmd_nets_eval)
 
     p = sub.add_parser("gallery", help="rebuild docs/gallery/ (example camera frames)")
     p.add_argument("--out", default="docs/gallery")
