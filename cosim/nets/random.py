@@ -75,13 +75,15 @@ def metadata(plan: RoadPlan, name: str) -> dict[str, str]:
 
 
 def write_plain_xml(plan: RoadPlan, name: str, prefix: Path) -> tuple[Path, Path, Path]:
+    """PREFIX.nod.xml, .edg.xml, .con.xml of the plan (an open section's last node at its end)."""
     shapes = edge_shapes(plan.segments, np.asarray(plan.splits_m))
+    # Each edge's start along the chords (what SUMO's lane positions count), not along the arcs.
     lengths = [float(np.hypot(*np.diff(sh, axis=0).T).sum()) for sh in shapes]
     starts = np.concatenate([[0.0], np.cumsum(lengths[:-1])])
     k = len(shapes)
-    ends = [sh[0] for sh in shapes] + ([] if plan.closed else [shapes[-1][-1]])
+    node_xy = [sh[0] for sh in shapes] + ([] if plan.closed else [shapes[-1][-1]])
     nodes, edges, cons = ET.Element("nodes"), ET.Element("edges"), ET.Element("connections")
-    for i, (x, y) in enumerate(ends):
+    for i, (x, y) in enumerate(node_xy):
         ET.SubElement(nodes, "node", id=f"n{i}", x=f"{x:.3f}", y=f"{y:.3f}", type="priority",
                       radius="0")  # fmt: skip
     for i, (sh, layout) in enumerate(zip(shapes, plan.edges, strict=True)):
@@ -142,7 +144,7 @@ def describe(plan: RoadPlan, name: str, net_path: Path, road: Road) -> dict:
         if kind == "width":
             change |= {"from_m": a.width_m, "to_m": b.width_m}
         else:
-            change |= {"from": a.lanes, "to": b.lanes}
+            change |= {"from": a.lanes, "to": b.lanes, "taper_m": round(plan.taper_m(node), 1)}
         changes.append(change)
     return {
         "name": name,
