@@ -109,3 +109,4 @@ def test_agents_road_coordinates_follow_the_lanes_where_lanes_are_added_and_drop
     errors.sort()
     assert converted > 10_000
     assert errors[int(0.95 * len(errors))] < 0.2 and errors[int(0.99 * len(errors))] < 0.3
+    assert errors[-1] < 0.5  # next to a node too: each lane is read on its own edge

@@ -149,8 +149,9 @@ def simulate(scene: Scene, recorder: StepRecorder) -> dict:
             recorder.record(snap, truth, car, command)
             distance += float(road.ds_between(previous_s, snap.host.s_m))
             host = snap.host
-            border = road.left_border_m[int(road.index(host.s_m))]
-            if abs(host.d_m) > border + LOST_MARGIN_M:
+            i = int(road.index(host.s_m))
+            left, right = road.left_border_m[i], road.right_border_m[i]
+            if not right - LOST_MARGIN_M <= host.d_m <= left + LOST_MARGIN_M:
                 end = "left_road"
                 break
             if cfg.duration_s is not None:

@@ -21,6 +21,7 @@ from cosim.road.road import (
     HEADING_WINDOW_M,
     LANE_CENTRE_TOLERANCE_M,
     LANE_END_HORIZON_M,
+    MIN_LANE_WIDTH_M,
     TAPER_M,
     LaneRef,
     Road,
@@ -184,10 +185,12 @@ def _lane_ends(offsets: np.ndarray, widths: np.ndarray, ds: float, closed: bool)
 
     Lane j at sample i goes on as the lane of sample i + 1 whose centre is within half a lane
     width of its own: centres move smoothly through a taper, while an added lane appears and a
-    dropped one disappears a whole lane away. A lane that goes on past LANE_END_HORIZON_M, or
-    round a loop whose lanes never end, reads inf."""
+    dropped one disappears a whole lane away. A lane narrower than MIN_LANE_WIDTH_M has ended
+    (a tapered lane's narrow steps). A lane that goes on past LANE_END_HORIZON_M, or round a
+    loop whose lanes never end, reads inf."""
     n, lanes = offsets.shape
     rows = offsets.tolist()
+    wide = (widths >= MIN_LANE_WIDTH_M).tolist()  # NaN compares False
     half = (0.5 * np.fmin.reduce(widths, axis=1)).tolist()  # per sample: half its narrowest lane
     end = [[math.inf] * lanes for _ in range(n)]
     nxt = end[0] if closed else [0.0] * lanes
@@ -200,7 +203,7 @@ def _lane_ends(offsets: np.ndarray, widths: np.ndarray, ds: float, closed: bool)
                     end[i][j] = math.nan
                     continue
                 best = 0.0  # the lane ends at this sample unless a lane of the next goes on
-                if after is not None:
+                if after is not None and wide[i][j]:
                     for k in range(lanes):
                         if abs(after[k] - c) < half[i]:  # (NaN compares False)
                             best = ds + nxt[k]
@@ -222,7 +225,10 @@ def _with_lane_refs(
         edge = net.getEdge(edge_id)
         s0 = edge_s0[k]
         i = int(road.index(s0 + own_len[k] / 2))
-        along = slice(int(road.index(s0)), int(road.index(s0 + own_len[k])) + 1)
+        # The samples of this edge: from the first at or after its start to its end.
+        first = min(int(math.ceil(s0 / road.ds_m - 1e-9)), len(road.xy) - 1)
+        last = max(first, min(int((s0 + own_len[k]) / road.ds_m), len(road.xy) - 1))
+        along = slice(first, last + 1)
         for lane in edge.getLanes():
             centre = float(road.lane_offsets_m[i, lane.getIndex()])
             drift = np.abs(road.lane_offsets_m[along, lane.getIndex()] - centre)
@@ -236,6 +242,8 @@ def _with_lane_refs(
                 columns[lane.getIndex()] if moves else None,
                 road.ds_m,
                 loop_m,
+                first,
+                last,
             )
         if k + 1 < len(route):
             gap = edge_s0[k + 1] - (s0 + own_len[k])

@@ -22,6 +22,9 @@ TAPER_M = 60.0  # m over which the reference line follows a change of the carria
 # line (the 2-7 mm seen on the shipped loops are the chords of SUMO's lane shapes on bends).
 LANE_CENTRE_TOLERANCE_M = 0.02
 LANE_END_HORIZON_M = 500.0  # m: lane ends farther ahead than this read inf (the map's reach)
+# m; a lane narrower than this (the first or last steps of a tapered lane) is none to drive in:
+# it counts as ended (a car is 1.8 m wide, and needs room either side).
+MIN_LANE_WIDTH_M = 2.5
 HEADING_WINDOW_M = 20.0  # m, the tangent heading is averaged over this length
 CURVATURE_WINDOW_M = 25.0  # m, curvature is averaged over this length
 
@@ -43,6 +46,10 @@ class LaneRef:
     centres: list[float] | None = None
     ds_m: float = 1.0  # the Road's sample spacing (for `centres`)
     loop_m: float = 0.0  # the Road's length on a loop (s wraps there); 0 on an open route
+    # The Road samples of this lane's own edge, first and last: `centres` is read there only
+    # (next to a node the sample below s may be the other edge's, a lane's width away).
+    first_i: int = 0
+    last_i: int = 0
 
     @property
     def moves(self) -> bool:
@@ -55,7 +62,7 @@ class LaneRef:
         if self.loop_m:
             s %= self.loop_m
         if self.centres is not None:  # the centre where the car is, not at mid-edge
-            centre = self.centres[min(int(s / self.ds_m), len(self.centres) - 1)]
+            centre = self.centres[min(max(int(s / self.ds_m), self.first_i), self.last_i)]
             if centre == centre:  # not NaN
                 return s, centre + lateral_m
         return s, self.offset_m + lateral_m
