@@ -181,8 +181,13 @@ def cmd_plot(args: argparse.Namespace) -> int:
 def cmd_collect(args: argparse.Namespace) -> int:
     from cosim.collect import collect, load_collect_config
 
+    from cosim.config.io import ConfigError
+
     cfg = load_collect_config(args.config, args.set or [])
-    out = collect(cfg, args.out, progress=not args.no_progress)
+    k, sep, n = (args.part or "1/1").partition("/")
+    if not (sep and k.isdigit() and n.isdigit()):
+        raise ConfigError(f"--part: expected K/N, got {args.part!r}")
+    out = collect(cfg, args.out, progress=not args.no_progress, part=(int(k), int(n)))
     print(out)
     return 0
 
@@ -307,6 +312,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("collect", help="collect a labelled camera dataset")
     p.add_argument("config", help="collection YAML (see cosim.collect.CollectConfig)")
     p.add_argument("--out", required=True, help="dataset folder (resumes if it exists)")
+    p.add_argument("--part", metavar="K/N", help="every N-th episode from the K-th (1-based)")
     p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE")
     p.add_argument("--no-progress", action="store_true")
     p.set_defaults(func=cmd_collect)

@@ -316,10 +316,19 @@ def _finished(out: Path) -> dict[str, Any]:
     return json.loads(path.read_text()) if path.is_file() else {"episodes": [], "shards": 0}
 
 
-def collect(cfg: CollectConfig, out: str | Path, *, progress: bool = True) -> Path:
-    """Collect (or resume collecting) the dataset of `cfg` into `out`; returns the folder."""
+def collect(
+    cfg: CollectConfig, out: str | Path, *, progress: bool = True, part: tuple[int, int] = (1, 1)
+) -> Path:
+    """Collect (or resume collecting) the dataset of `cfg` into `out`; returns the folder.
+
+    part (k, n): only episodes k, k + n, k + 2n, ... (counting from 1), each exactly as in the
+    whole collection: n processes on parts 1..n into n folders make the collection, which
+    training reads as one."""
     out = Path(out)
-    plan = episodes(cfg)
+    k, n = part
+    if not 1 <= k <= n:
+        raise ConfigError(f"--part: expected K/N with 1 <= K <= N, got {k}/{n}")
+    plan = episodes(cfg)[k - 1 :: n]
     for ep in plan:  # every network, route and Agent count checked before any frame
         prepare(ep.run)
     done = _finished(out) if out.is_dir() else {"episodes": [], "shards": 0}

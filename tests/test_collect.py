@@ -243,3 +243,21 @@ def test_collecting_on_an_evaluation_network_is_recorded_as_such() -> None:
     cfg = load_collect_config(None, ["tracks=[test, oval, external/highway_loop]"])
     roles = {n["name"]: n["role"] for n in networks(cfg)}
     assert roles == {"test": "test", "oval": "train", "external/highway_loop": "external"}
+
+
+@pytest.mark.slow
+def test_parts_of_a_collection_hold_its_episodes(tmp_path) -> None:
+    """--part K/N: two processes collect every other episode, exactly as the whole would."""
+    from cosim.perception.training.store import read_labels
+
+    cfg = load_collect_config(None, TINY)
+    whole = read_labels(collect(cfg, tmp_path / "whole", progress=False))
+    parts = [
+        read_labels(collect(cfg, tmp_path / f"p{k}", progress=False, part=(k, 2))) for k in (1, 2)
+    ]
+
+    def rows(table) -> list[tuple]:
+        return sorted(zip(*(table[name] for name in ("scenario", "t_s", *LABEL_NAMES))))
+
+    assert [list(p["scenario"])[0] for p in parts] == ["zigzag", "follow"]
+    assert rows(whole) == sorted(rows(parts[0]) + rows(parts[1]))
