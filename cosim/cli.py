@@ -6,6 +6,7 @@ Bad input is one line on stderr and exit code 2, never a traceback; Ctrl-C is ex
 from __future__ import annotations
 
 import argparse
+import functools
 import sys
 from pathlib import Path
 
@@ -83,27 +84,31 @@ def cmd_config_show(args: argparse.Namespace) -> int:
     return 0
 
 
-def config_reference() -> str:
-    """docs/config.md: how configuration files work, then every key of the run, collection and
-    training configurations."""
+def reference_sections() -> list[tuple[type, str, str]]:
+    """The config classes of the reference page: (class, title, key prefix)."""
     from cosim.collect import CollectConfig, ScenarioConfig
-    from cosim.config.reference import reference_page
     from cosim.experiment.config import RunConfig
     from cosim.perception.training.config import TrainConfig
 
-    return reference_page(
-        [
-            (RunConfig, "Run configuration reference", ""),
-            (CollectConfig, "Collection configuration (`cosim collect`)", ""),
-            (ScenarioConfig, "One collection scenario (`scenarios.NAME`)", "scenarios.NAME."),
-            (
-                TrainConfig,
-                "Training configuration (`cosim train`; empty: the model's default recipe, "
-                "cosim/perception/training/config.py)",
-                "",
-            ),
-        ]
-    )
+    return [
+        (RunConfig, "Run configuration reference", ""),
+        (CollectConfig, "Collection configuration (`cosim collect`)", ""),
+        (ScenarioConfig, "One collection scenario (`scenarios.NAME`)", "scenarios.NAME."),
+        (
+            TrainConfig,
+            "Training configuration (`cosim train`; empty: the model's default recipe, "
+            "cosim/perception/training/config.py)",
+            "",
+        ),
+    ]
+
+
+def config_reference() -> str:
+    """docs/config.md: how configuration files work, then every key of the run, collection and
+    training configurations."""
+    from cosim.config.reference import reference_page
+
+    return reference_page(reference_sections())
 
 
 def cmd_config_reference(args: argparse.Namespace) -> int:
@@ -279,8 +284,14 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+@functools.cache
+def _parser() -> argparse.ArgumentParser:
+    """One parser per process (building it costs ~14 ms, mostly gettext's lookups)."""
+    return build_parser()
+
+
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    args = _parser().parse_args(argv)
     try:
         return args.func(args)
     except KeyboardInterrupt:

@@ -53,19 +53,22 @@ class ScenarioConfig:
     duration_s: float = param(120.0, "s of simulated driving per episode", min=1)
     agents: int = param(0, "Agents on the road", min=0)
     behaviours: dict[str, float] = param({"normal": 1.0}, "Agent profile shares")
-    lead_gap_m: float | None = param(None, "m: a lead car starts this far ahead (follow)")
+    lead_gap_m: float | None = param(None, "m: a lead car starts this far ahead (follow)", min=1)
     wander_m: float = param(0.5, "m, amplitude of the Host's lateral zigzag", min=0)
     wander_period_s: float = param(
         8.0, "s, mean period of the zigzag (shorter: larger headings)", min=0.5
     )
-    lane_hop_period_s: float = param(0.0, "s; > 0: the Host hops to another lane this often")
+    lane_hop_period_s: float = param(0.0, "s; > 0: the Host hops to another lane this often", min=0)
     lane_change: bool = param(True, "the Host overtakes slower cars")
     headway_s: float = param(1.2, "s, the Host's time gap to the car ahead", min=0.1)
     max_speed_kmh: tuple[float, float] = param(
-        (50.0, 74.0), "km/h, each episode's Host speed cap is drawn from this range"
-    )
+        (50.0, 74.0), "km/h, each episode's Host speed cap is drawn from this range", min=1,
+        max=400,
+    )  # fmt: skip
     start_lanes: tuple[int, ...] = param(
-        (-1,), "host.start_lane of run k: entry k mod len (-1 = the middle lane, -2 = the leftmost)"
+        (-1,),
+        "host.start_lane of run k: entry k mod len (-1 = the middle lane, -2 = the leftmost)",
+        min=-2,
     )
     agent_views: int = param(
         0,
@@ -104,7 +107,7 @@ class CollectConfig:
     appearance_period_s: float = param(
         30.0, "s; with randomise, a fresh appearance this often within an episode", min=1
     )
-    seed: int = param(0, "seeds every episode (episode k uses seed + k)", min=0)
+    seed: int = param(0, "seeds every episode (episode k uses seed + k)", min=0, max=2**30)
     shard_size: int = param(2000, "frames per shard file (episodes also end a shard)", min=1)
 
 

@@ -50,6 +50,16 @@ def _run(tmp_path, capsys, *args: str) -> tuple[int, str]:
         (["--set", "agents.count=5000"], "do not fit on this road"),
         (["--set", "agents.profiles={fast: {maxSpeeed: 30}}"], "unknown SUMO vType attribute"),
         (["--set", "agents.behaviours={warp: 1.0}"], "no such profile"),
+        # Non-finite numbers never pass a range check (issue 17, defect 4).
+        (["--set", "laps=.nan"], "laps: expected a finite number, got nan"),
+        (["--set", "duration_s=.inf"], "duration_s: expected a finite number, got inf"),
+        (["--set", "host.car.mass_kg=.nan"], "host.car.mass_kg: expected a finite number"),
+        (["--set", "perception.rate_hz=.nan"], "perception.rate_hz: expected a finite number"),
+        (["--set", "host.max_speed_kmh=.nan"], "host.max_speed_kmh: expected a finite number"),
+        # Impossible car parameters (defect 5) and a perception rate above the steps' (13).
+        (["--set", "host.car.mass_kg=-1400"], "host.car.mass_kg: expected a value >= 100"),
+        (["--set", "host.car.wheelbase_m=1"], "host.car.cog_to_front_axle_m: 1.22 m is not"),
+        (["--set", "perception.rate_hz=1000"], "perception.rate_hz: 1000 Hz is faster than"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, args, message) -> None:

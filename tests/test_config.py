@@ -64,3 +64,26 @@ def test_docs_config_md_is_the_current_reference() -> None:
     assert docs.read_text() == reference(), (
         "docs/config.md is stale: cosim config reference --out docs/config.md"
     )
+
+
+def test_numbers_in_exponent_form_are_numbers(tmp_path) -> None:
+    """YAML 1.1 reads `1e-2` as text; configs read it as the number it is (issue 17, 12)."""
+    f = tmp_path / "e.yaml"
+    f.write_text("laps: 1e-2\nhost: {car: {mass_kg: 1.4E3}}\nroute: [e1, 2e]\n")
+    cfg = load_run_config(f, ["duration_s=5e1", "agents.min_gap_m=+1.2e+1"])
+    assert (cfg.laps, cfg.host.car.mass_kg, cfg.duration_s) == (0.01, 1400.0, 50.0)
+    assert cfg.agents.min_gap_m == 12.0 and cfg.route == ("e1", "2e")
+    assert parse_override("x=1e5") == ("x", 100000.0)
+    assert parse_override("x=1e5x") == ("x", "1e5x")
+
+
+def test_json_results_are_strict(tmp_path) -> None:
+    """metrics.json has no NaN or Infinity token, which strict readers reject (issue 17, 4)."""
+    import json
+
+    from cosim.atomic import write_json
+
+    write_json(tmp_path / "m.json", {"a": float("nan"), "b": [1.5, float("inf")], "c": "x"})
+    text = (tmp_path / "m.json").read_text()
+    strict = json.loads(text, parse_constant=lambda c: pytest.fail(f"{c} in JSON"))
+    assert strict == {"a": None, "b": [1.5, None], "c": "x"}

@@ -257,3 +257,11 @@ def test_ray_backend_gives_the_same_results(reference, tmp_path) -> None:
                  "--no-progress"])  # fmt: skip
     assert code == 0
     assert _deterministic(out / "results.csv") == _deterministic(reference / "results.csv")
+
+
+def test_results_csv_has_no_nan_or_inf_tokens() -> None:
+    from cosim.sweeps.runner import _cell
+
+    assert [_cell(v) for v in (float("nan"), float("inf"), 0.1234567, 3, None)] == [
+        "", "", "0.123457", "3", ""
+    ]  # fmt: skip

@@ -9,6 +9,8 @@ whose message starts with the dotted key path, e.g. `agents.count: expected int 
 from __future__ import annotations
 
 import dataclasses
+import math
+import re
 import types
 import typing
 from collections.abc import Mapping, Sequence
@@ -22,6 +24,26 @@ T = TypeVar("T")
 
 class ConfigError(ValueError):
     """A bad configuration value; str(error) is one line naming the key path."""
+
+
+class Loader(yaml.SafeLoader):
+    """YAML's safe loader that also reads `1e-2`, `5E3` and `1.5e+2` as floats: YAML 1.1 (and
+    PyYAML) wants a dot and a signed exponent, and would read them as strings."""
+
+
+Loader.yaml_implicit_resolvers = {
+    k: list(v) for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()
+}
+Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."),
+)
+
+
+def parse_yaml(text: str) -> Any:
+    """YAML text as plain data (cosim's Loader: safe, with exponent floats)."""
+    return yaml.load(text, Loader=Loader)  # noqa: S506 - Loader is a SafeLoader
 
 
 def param(
@@ -78,6 +100,8 @@ def _coerce(tp: Any, value: Any, path: str) -> Any:
     origin = get_origin(tp)
     if tp is Any:
         return value
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ConfigError(f"{path}: expected a finite number, got {value}")
     if origin in (typing.Union, types.UnionType):
         options = get_args(tp)
         if value is None and type(None) in options:
@@ -178,7 +202,12 @@ def build(cls: type[T], data: Mapping[str, Any] | None, path: str = "") -> T:
     except ConfigError:
         raise
     except (ValueError, TypeError) as error:
-        raise ConfigError(f"{path or '<top>'}: {error}") from None
+        # A check across keys (__post_init__) says "key: why" or "key.sub: why": give it the
+        # whole key path.
+        text = str(error)
+        if text.split(":", 1)[0].split(".", 1)[0] in fields:
+            raise ConfigError(f"{path}.{text}" if path else text) from None
+        raise ConfigError(f"{path or '<top>'}: {text}") from None
 
 
 def to_dict(obj: Any) -> Any:
@@ -198,11 +227,15 @@ def load_yaml(path: str | Path) -> dict[str, Any]:
     if not path.is_file():
         raise ConfigError(f"{path}: no such file")
     try:
-        data = yaml.safe_load(path.read_text())
+        data = parse_yaml(path.read_text())
     except yaml.YAMLError as error:
         mark = getattr(error, "problem_mark", None)
         where = f" (line {mark.line + 1})" if mark is not None else ""
         raise ConfigError(f"{path}: not valid YAML{where}") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"{path}: not a text file (expected YAML)") from None
+    except OSError as error:
+        raise ConfigError(f"{path}: cannot be read ({error.strerror})") from None
     if data is None:
         return {}
     if not isinstance(data, dict):
@@ -216,7 +249,7 @@ def parse_override(text: str) -> tuple[str, Any]:
     if not sep or not key.strip():
         raise ConfigError(f"--set {text!r}: expected KEY.PATH=VALUE")
     try:
-        value = yaml.safe_load(raw) if raw.strip() else ""
+        value = parse_yaml(raw) if raw.strip() else ""
     except yaml.YAMLError:
         raise ConfigError(f"--set {key}: value {raw!r} is not valid YAML") from None
     return key.strip(), value

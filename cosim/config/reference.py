@@ -13,7 +13,8 @@ import functools
 import inspect
 import re
 import typing
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from typing import Any
 
 import yaml
 
@@ -36,7 +37,10 @@ controller:
 
 Every key is checked: an unknown key, a wrong type or an out-of-range value is a one-line error
 naming the key path (`agents.count: expected a value >= 0, got -3`), exit code 2, and nothing is
-run or written. `cosim config show FILE` prints the fully resolved configuration.
+run or written. Every number must be finite (`.nan` and `.inf` are refused), and a number in
+exponent form is a number (`1e-3`, `2E4`; YAML 1.1 alone would read them as text). Relations
+between keys are checked too (`perception.rate_hz` at most 1 / `step_s`, the car's axles
+within its body). `cosim config show FILE` prints the fully resolved configuration.
 
 **`--set KEY.PATH=VALUE`** overrides one key on the command line (repeatable); the value is
 parsed as YAML, so `--set agents.count=4`, `--set output.video=true`,
@@ -94,36 +98,43 @@ def _source_comments(cls: type) -> dict[str, str]:
     return found
 
 
+def config_keys(cls: type, prefix: str = "") -> Iterator[tuple[str, Any, dataclasses.Field]]:
+    """Every leaf key of a config class, recursively: (dotted path, annotation, field)."""
+    hints = typing.get_type_hints(cls)
+    for f in dataclasses.fields(cls):
+        if not f.init:
+            continue
+        path = f"{prefix}{f.name}"
+        if dataclasses.is_dataclass(hints[f.name]):
+            yield from config_keys(hints[f.name], path + ".")
+        else:
+            yield path, hints[f.name], f
+
+
 def reference_markdown(cls: type, title: str, prefix: str = "") -> str:
     """A Markdown table of every key of `cls` (recursively): path, type, default, doc."""
     rows: list[str] = []
-
-    def walk(tp: type, prefix: str) -> None:
-        hints = typing.get_type_hints(tp)
-        for f in dataclasses.fields(tp):
-            if not f.init:
-                continue
-            path = f"{prefix}{f.name}"
-            ftype = hints[f.name]
-            if dataclasses.is_dataclass(ftype):
-                walk(ftype, path + ".")
-                continue
-            default = (
-                f.default_factory() if f.default_factory is not dataclasses.MISSING else f.default
-            )
-            bounds = []
-            if f.metadata.get("min") is not None:
-                bounds.append(f"≥ {f.metadata['min']}")
-            if f.metadata.get("max") is not None:
-                bounds.append(f"≤ {f.metadata['max']}")
-            doc = f.metadata.get("doc") or _source_comments(tp).get(f.name, "")
-            if bounds:
-                doc += f" ({', '.join(bounds)})"
-            shown = yaml.safe_dump(to_dict(default), default_flow_style=True, width=1 << 20).strip()
-            shown = shown.removesuffix("...").strip()
-            doc = doc.replace("|", "\\|")  # a bar inside a cell would split the table row
-            rows.append(f"| `{path}` | {type_name(ftype)} | `{shown}` | {doc} |")
-
-    walk(cls, prefix)
+    for path, ftype, f in config_keys(cls, prefix):
+        default = f.default_factory() if f.default_factory is not dataclasses.MISSING else f.default
+        bounds = []
+        if f.metadata.get("min") is not None:
+            bounds.append(f"≥ {f.metadata['min']}")
+        if f.metadata.get("max") is not None:
+            bounds.append(f"≤ {f.metadata['max']}")
+        doc = f.metadata.get("doc") or _field_comment(cls, path[len(prefix) :])
+        if bounds:
+            doc += f" ({', '.join(bounds)})"
+        shown = yaml.safe_dump(to_dict(default), default_flow_style=True, width=1 << 20).strip()
+        shown = shown.removesuffix("...").strip()
+        doc = doc.replace("|", "\\|")  # a bar inside a cell would split the table row
+        rows.append(f"| `{path}` | {type_name(ftype)} | `{shown}` | {doc} |")
     header = f"# {title}\n\n| key | type | default | meaning |\n|---|---|---|---|\n"
     return header + "\n".join(rows) + "\n"
+
+
+def _field_comment(cls: type, dotted: str) -> str:
+    """The `# comment` of the field at `dotted` below cls, from its declaring class's source."""
+    *parents, name = dotted.split(".")
+    for part in parents:
+        cls = typing.get_type_hints(cls)[part]
+    return _source_comments(cls).get(name, "")

@@ -21,6 +21,8 @@ from cosim.sensing.opponents import OPPONENTS_RANGE_M, SensorNoise
 from cosim.sim.vehicle import CarParams
 
 DEFAULT_MIX = {"normal": 0.5, "aggressive": 0.2, "slow": 0.1, "zigzag": 0.2}
+MAX_SPEED_KMH = 400.0  # any speed a car on these roads could be asked for
+MAX_SEED = 2**31 - 1  # SUMO's --seed is a 32-bit int
 
 
 @dataclass(frozen=True)
@@ -46,12 +48,16 @@ class AgentsConfig:
 
 @dataclass(frozen=True)
 class HostConfig:
-    max_speed_kmh: float = param(74.0, "km/h, the Host's speed cap (the paper: 74)", min=1)
+    max_speed_kmh: float = param(
+        74.0, "km/h, the Host's speed cap (the paper: 74)", min=1, max=MAX_SPEED_KMH
+    )
     start_s_m: float = param(0.0, "m along the route where the Host's centre starts", min=0)
     start_lane: int = param(
-        -1, "SUMO lane index to start in (0 = rightmost); -1 = the middle lane, -2 = the leftmost"
+        -1,
+        "SUMO lane index to start in (0 = rightmost); -1 = the middle lane, -2 = the leftmost",
+        min=-2,
     )
-    start_speed_kmh: float = param(40.0, "km/h at the start", min=0)
+    start_speed_kmh: float = param(40.0, "km/h at the start", min=0, max=MAX_SPEED_KMH)
     car: CarParams = param(CarParams(), "the Host's car model (cosim.sim.vehicle)")
 
 
@@ -82,7 +88,9 @@ class PerceptionConfig:
     )
     checkpoint: str | None = param(None, "the CNN's checkpoint file (kind: cnn)")
     rate_hz: float = param(
-        15.0, "Hz, new indicators this often, held in between (paper: CNN ~15 Hz)", min=0.1
+        15.0,
+        "Hz, new indicators this often, held in between (paper: CNN ~15 Hz); at most 1 / step_s",
+        min=0.1,
     )
 
 
@@ -116,14 +124,18 @@ class RunConfig:
     route: tuple[str, ...] = param(
         (), "the Host's route as an edge list; empty = a closed loop found in the network"
     )
-    laps: float = param(1.0, "laps of the loop (fractions allowed) before the run ends", min=0)
+    laps: float = param(
+        1.0, "laps of the loop (fractions allowed) before the run ends", min=0, max=1000
+    )
     duration_s: float | None = param(
-        None, "s of simulated time; when set it ends the run instead of laps", min=0
+        None, "s of simulated time; when set it ends the run instead of laps", min=0, max=1e6
     )
     step_s: float = param(
-        1 / 30, "s per SUMO step (TORCS image rate in the paper: 30 Hz)", min=1e-3
+        1 / 30, "s per SUMO step (TORCS image rate in the paper: 30 Hz)", min=1e-3, max=1
     )
-    seed: int = param(0, "seeds SUMO, the agents' placement and every random choice", min=0)
+    seed: int = param(
+        0, "seeds SUMO, the agents' placement and every random choice", min=0, max=MAX_SEED
+    )
     agents: AgentsConfig = param(AgentsConfig(), "the background traffic")
     host: HostConfig = param(HostConfig(), "the externally driven car")
     controller: ControllerConfig = param(ControllerConfig(), "the Host's driver")
@@ -131,6 +143,14 @@ class RunConfig:
     sensors: SensorsConfig = param(SensorsConfig(), "the Host's opponents sensor")
     sumo: SumoConfig = param(SumoConfig(), "SUMO options beyond the fixed ones")
     output: OutputConfig = param(OutputConfig(), "what a run writes besides metrics.json")
+
+    def __post_init__(self) -> None:
+        step_hz = 1.0 / self.step_s
+        if self.perception.rate_hz > step_hz * (1 + 1e-9):
+            raise ValueError(
+                f"perception.rate_hz: {self.perception.rate_hz:g} Hz is faster than the "
+                f"simulation steps (1 / step_s = {step_hz:g} Hz)"
+            )
 
 
 def load_run_config(

@@ -44,6 +44,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from cosim.config.io import param
 from cosim.road.road import Road
 from cosim.sim.state import Snapshot, VehicleState
 from cosim.units import wrap_angle
@@ -115,11 +116,13 @@ class IndicatorNoise:
     """Gaussian std of each perceived indicator's error, physical units (cosim.perception.oracle
     adds it; kept here, beside the indicators, so configs need not import the CNN package)."""
 
-    angle_rad: float = 0.0  # rad, std of the Angle error (paper Table 1 GoogLeNet+: 0.029 MAE)
-    to_middle_m: float = 0.0  # m, std of the toMiddle error (Table 1: 0.347 MAE)
-    d1_m: float = 0.0  # m, std of the D1 error (Table 1: 6.055 MAE)
-    d2_m: float = 0.0  # m, std of the D2 error (Table 1: 3.155 MAE)
-    d3_m: float = 0.0  # m, std of the D3 error (Table 1: 5.450 MAE)
+    angle_rad: float = param(
+        0.0, "rad, std of the Angle error (paper Table 1 GoogLeNet+: 0.029 MAE)", min=0
+    )
+    to_middle_m: float = param(0.0, "m, std of the toMiddle error (Table 1: 0.347 MAE)", min=0)
+    d1_m: float = param(0.0, "m, std of the D1 error (Table 1: 6.055 MAE)", min=0)
+    d2_m: float = param(0.0, "m, std of the D2 error (Table 1: 3.155 MAE)", min=0)
+    d3_m: float = param(0.0, "m, std of the D3 error (Table 1: 5.450 MAE)", min=0)
 
     @property
     def any(self) -> bool:

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cosim.config.io import param
 from cosim.road.road import Road
 from cosim.sim.state import Snapshot
 
@@ -43,10 +44,12 @@ class Opponent:
 
 @dataclass(frozen=True)
 class SensorNoise:
-    ds_m: float = 0.0  # m, std of the along-road distance error (0: exact, as TORCS)
-    dd_m: float = 0.0  # m, std of the lateral distance error (also added to to_middle_m)
-    speed_mps: float = 0.0  # m/s, std of the speed error
-    yaw_rad: float = 0.0  # rad, std of the yaw error
+    ds_m: float = param(0.0, "m, std of the along-road distance error (0: exact, as TORCS)", min=0)
+    dd_m: float = param(
+        0.0, "m, std of the lateral distance error (also added to to_middle_m)", min=0
+    )
+    speed_mps: float = param(0.0, "m/s, std of the speed error", min=0)
+    yaw_rad: float = param(0.0, "rad, std of the yaw error", min=0)
 
     @property
     def any(self) -> bool:

@@ -21,6 +21,7 @@ import csv
 import fcntl
 import io
 import json
+import math
 import os
 import shutil
 import time
@@ -73,7 +74,7 @@ def _cell(value: Any) -> str:
     if value is None:
         return ""
     if isinstance(value, float):
-        return repr(round(value, 6))
+        return repr(round(value, 6)) if math.isfinite(value) else ""  # no nan/inf tokens
     if isinstance(value, (bool, int)):
         return value_text(value)
     return str(value)

@@ -9,10 +9,12 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import re
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
+from cosim.config.io import param
 from cosim.perception.models import INPUT_SIZES
 from cosim.perception.targets import slots
 
@@ -59,42 +61,70 @@ RUN_CONTROL = {
 class TrainConfig:
     """Training recipe. None means "the model's default" (MODEL_DEFAULTS, models.INPUT_SIZES)."""
 
-    model: str = "compact"  # registered: alexnet_plus | googlenet | googlenet_plus | compact
-    model_kwargs: Mapping[str, Any] = field(default_factory=dict)  # the builder's keyword args
-    indicator_set: str = "paper5"  # paper5 | deepdriving14
-    input_size: tuple[int, int] | None = None  # (H, W) pixels fed to the net
-    batch_size: int = 32  # the paper's bs
-    optimizer: str | None = None  # "sgd" (the paper's) | "adamw" (betas 0.9, 0.999)
-    lr: float | None = None  # initial learning rate; the paper's 0.01
-    lr_gamma: float | None = None  # multiplicative decay ...
-    lr_step_iters: int | None = None  # ... applied every this many iterations of a phase
-    momentum: float | None = None  # SGD only
-    weight_decay: float | None = None  # L2 on weights (not biases / BN), Caffe style
-    iters_scratch: int | None = None  # step 1: whole network
-    iters_finetune: int | None = None  # step 2: zeroed last FC layers only (0 = one-step)
-    aux_loss_weight: float = 0.3  # GoogLeNet auxiliary heads, as in Szegedy et al.
-    normalisation: str = "data"  # per-channel mean/std from the data | "fixed" (0.5, 0.25)
-    val_fraction: float = 0.0  # share of frames (in blocks of 256) held out for validation
-    val_every_iters: int = 1000  # validation MAE (val.csv) this often
-    init_from: str | None = None  # checkpoint whose weights replace the random init
-    seed: int = 0  # weights, data order, dropout
-    device: str = "auto"  # cuda when available, else cpu
-    num_threads: int | None = None  # torch intra-op threads; None = torch's default
-    num_workers: int = 0  # DataLoader worker processes (0: load in the training process)
-    log_every_iters: int = 10  # one loss.csv row (means) per this many iterations
-    checkpoint_every_iters: int = 1000  # last.pt this often: what a resume starts from
-    stop_at_iter: int | None = None  # stop (resumably) once this many iterations are done
-    progress: bool = True  # tqdm bar
+    model: str = param("compact", "registered: alexnet_plus | googlenet | googlenet_plus | compact")
+    model_kwargs: Mapping[str, Any] = param({}, "the builder's keyword args")
+    indicator_set: str = param("paper5", "paper5 | deepdriving14")
+    input_size: tuple[int, int] | None = param(
+        None, "(H, W) pixels fed to the net", min=8, max=4096
+    )
+    batch_size: int = param(32, "the paper's bs", min=1, max=65_536)
+    optimizer: str | None = param(None, '"sgd" (the paper\'s) | "adamw" (betas 0.9, 0.999)')
+    lr: float | None = param(None, "initial learning rate; the paper's 0.01", min=1e-12, max=10)
+    lr_gamma: float | None = param(None, "multiplicative decay ...", min=1e-6, max=1)
+    lr_step_iters: int | None = param(
+        None, "... applied every this many iterations of a phase", min=1
+    )
+    momentum: float | None = param(None, "SGD only", min=0, max=0.999)
+    weight_decay: float | None = param(
+        None, "L2 on weights (not biases / BN), Caffe style", min=0, max=1
+    )
+    iters_scratch: int | None = param(None, "step 1: whole network", min=0)
+    iters_finetune: int | None = param(
+        None, "step 2: zeroed last FC layers only (0 = one-step)", min=0
+    )
+    aux_loss_weight: float = param(
+        0.3, "GoogLeNet auxiliary heads, as in Szegedy et al.", min=0, max=100
+    )
+    normalisation: str = param("data", 'per-channel mean/std from the data | "fixed" (0.5, 0.25)')
+    val_fraction: float = param(
+        0.0, "share of frames (in blocks of 256) held out for validation", min=0, max=0.9
+    )
+    val_every_iters: int = param(1000, "validation MAE (val.csv) this often", min=1)
+    init_from: str | None = param(None, "checkpoint whose weights replace the random init")
+    seed: int = param(0, "weights, data order, dropout", min=0, max=2**31 - 1)
+    device: str = param("auto", "cuda when available, else cpu (or cpu, cuda, cuda:N, mps)")
+    num_threads: int | None = param(
+        None, "torch intra-op threads; None = torch's default", min=1, max=1024
+    )
+    num_workers: int = param(
+        0, "DataLoader worker processes (0: load in the training process)", min=0, max=256
+    )
+    log_every_iters: int = param(10, "one loss.csv row (means) per this many iterations", min=1)
+    checkpoint_every_iters: int = param(
+        1000, "last.pt this often: what a resume starts from", min=1
+    )
+    stop_at_iter: int | None = param(
+        None, "stop (resumably) once this many iterations are done", min=0
+    )
+    progress: bool = param(True, "tqdm bar")
+
+    def __post_init__(self) -> None:
+        if self.model not in MODEL_DEFAULTS:
+            known = ", ".join(sorted(MODEL_DEFAULTS))
+            raise ValueError(f"model: unknown model {self.model!r} (known: {known})")
+        try:
+            slots(self.indicator_set)
+        except ValueError as error:
+            raise ValueError(f"indicator_set: {error}") from None
+        if self.normalisation not in ("data", "fixed"):
+            raise ValueError(f"normalisation: 'data' or 'fixed', not {self.normalisation!r}")
+        if self.optimizer not in (None, "sgd", "adamw"):
+            raise ValueError(f"optimizer: 'sgd' or 'adamw', not {self.optimizer!r}")
+        if not re.fullmatch(r"auto|cpu|mps|cuda(:[0-9]+)?", self.device):
+            raise ValueError(f"device: auto, cpu, cuda, cuda:N or mps, not {self.device!r}")
 
     def resolved(self) -> TrainConfig:
         """A copy with every None default filled in for this model."""
-        if self.model not in MODEL_DEFAULTS:
-            raise ValueError(f"unknown model {self.model!r} (known: {sorted(MODEL_DEFAULTS)})")
-        slots(self.indicator_set)  # validates the name
-        if self.normalisation not in ("data", "fixed"):
-            raise ValueError(f"normalisation must be 'data' or 'fixed', not {self.normalisation!r}")
-        if self.optimizer not in (None, "sgd", "adamw"):
-            raise ValueError(f"optimizer must be 'sgd' or 'adamw', not {self.optimizer!r}")
         defaults = MODEL_DEFAULTS[self.model]
         filled = {k: v for k, v in defaults.items() if getattr(self, k) is None}
         size = self.input_size or INPUT_SIZES[self.model]

@@ -1,0 +1,131 @@
+"""Every key of the config reference, fed nonsense through the CLI: a wrong type, NaN, ±inf and
+values beyond its bounds. Each must be one line on stderr, exit code 2, and nothing written.
+
+The cases are generated from the reference's own key list (cosim.config.reference.config_keys
+over cosim.cli.reference_sections), so a new key is covered without a new test.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import types
+import typing
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any, Literal, get_args, get_origin
+
+import pytest
+
+from cosim.cli import main, reference_sections
+from cosim.config.reference import config_keys
+
+SCENARIO = "zigzag"  # the scenarios.NAME the collection cases write into
+
+
+def _options(tp: Any) -> list[Any]:
+    """The annotation without None: Union members, or the type itself."""
+    if get_origin(tp) in (typing.Union, types.UnionType):
+        return [a for a in get_args(tp) if a is not type(None)]
+    return [tp]
+
+
+def _wrong_type(tp: Any) -> str | None:
+    """YAML text of a value of the wrong type for `tp` (None: any value is allowed)."""
+    kinds = set()
+    for option in _options(tp):
+        origin = get_origin(option)
+        if option is Any:
+            return None
+        if origin is Literal:
+            kinds.add("choice")
+        elif origin is tuple or origin in (dict, Mapping) or option in (int, float, bool):
+            kinds.add("scalar-or-container")
+        elif option is str:
+            kinds.add("str")
+        else:
+            raise AssertionError(f"no wrong-type case for {option!r}: extend this test")
+    if kinds == {"str"}:
+        return "[1, 2]"
+    if kinds == {"choice"}:
+        return "not-one-of-the-choices"
+    return "'abc'" if "str" not in kinds else "{a: 1}"
+
+
+def _numbers(tp: Any) -> bool:
+    return any(
+        o in (int, float) or (get_origin(o) is tuple and set(get_args(o)) & {int, float})
+        for o in _options(tp)
+    )
+
+
+def _cases(tp: Any, field: dataclasses.Field) -> list[tuple[str, str]]:
+    """(what, YAML text) of every nonsense value for one key."""
+    out = []
+    wrong = _wrong_type(tp)
+    if wrong is not None:
+        out.append(("wrong type", wrong))
+        out += [("nan", ".nan"), ("inf", ".inf"), ("-inf", "-.inf")]
+    listed = any(get_origin(o) is tuple for o in _options(tp))
+    if listed and _numbers(tp):
+        out.append(("nan item", "[.nan]"))
+    if any(get_origin(o) in (dict, Mapping) and float in get_args(o) for o in _options(tp)):
+        out.append(("nan value", "{normal: .nan}"))
+    integral = all(
+        o is int or (get_origin(o) is tuple and int in get_args(o)) for o in _options(tp)
+    )
+    for bound, step in (("min", -1), ("max", 1)):
+        limit = field.metadata.get(bound)
+        if limit is None:
+            continue
+        value = int(limit) + step if integral else float(limit) + step
+        out.append((f"beyond {bound}", f"[{value}]" if listed else repr(value)))
+    return out
+
+
+def _all_cases() -> list[Any]:
+    """One pytest case per key: (command, key, [(what, YAML text), ...])."""
+    cases = []
+    for cls, _, prefix in reference_sections():
+        command = {"RunConfig": "run", "TrainConfig": "train"}.get(cls.__name__, "collect")
+        for path, tp, field in config_keys(cls, prefix):
+            key = path.replace("scenarios.NAME.", f"scenarios.{SCENARIO}.")
+            values = _cases(tp, field)
+            cases.append(pytest.param(command, key, values, id=f"{command}:{key}"))
+    return cases
+
+
+CASES = _all_cases()
+FILES = {
+    "run": "laps: 0.01\nagents: {count: 2}\n",
+    "collect": f"tracks: [oval]\nscenarios: {{{SCENARIO}: {{duration_s: 2}}}}\n",
+    "train": "data: no_such_dataset\n",
+}
+
+
+def test_every_key_is_covered() -> None:
+    keys = {c.values[1] for c in CASES}
+    assert {"laps", "host.car.mass_kg", f"scenarios.{SCENARIO}.duration_s", "lr"} <= keys
+    assert sum(len(c.values[2]) for c in CASES) > 900
+
+
+@pytest.fixture(scope="module")
+def inputs(tmp_path_factory) -> Path:
+    folder = tmp_path_factory.mktemp("fuzz")
+    for command, text in FILES.items():
+        (folder / f"{command}.yaml").write_text(text)
+    return folder
+
+
+@pytest.mark.parametrize(("command", "key", "values"), CASES)
+def test_nonsense_is_one_line_exit_2_and_nothing_written(
+    inputs, capsys, command, key, values
+) -> None:
+    before = sorted(p.name for p in inputs.iterdir())
+    for what, text in values:
+        code = main([command, str(inputs / f"{command}.yaml"), "--out", str(inputs / "out"),
+                     "--set", f"{key}={text}"])  # fmt: skip
+        err = capsys.readouterr().err.strip()
+        assert code == 2, (what, text, err)
+        assert len(err.splitlines()) == 1 and err.startswith("error: "), (what, err)
+        assert key.split(".")[0] in err, (what, err)
+        assert sorted(p.name for p in inputs.iterdir()) == before, what
