@@ -1,18 +1,25 @@
-"""Writing files and folders so that a reader never sees half of one (crash- and kill-safe).
+"""Writing files and folders so that a reader never sees half of one (crash- and kill-safe),
+and output folders that never take anyone's files.
 
-A file is written to a temporary sibling, flushed to disk and renamed over the target; a folder
-is filled as a hidden sibling and renamed into place when complete.
+A file is written to a temporary sibling, flushed to disk and renamed over the target (with
+the permissions the umask gives any new file); a folder is filled as a hidden sibling and
+renamed into place when complete. `check_output` says whether a command may write a folder
+(before it starts: one line, exit 2 otherwise), `claim_output` holds it while it does.
 """
 
 from __future__ import annotations
 
 import contextlib
+import fcntl
+import fnmatch
+import glob
 import json
 import math
 import os
 import shutil
 import tempfile
 from collections.abc import Callable, Iterator
+from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any
 
@@ -33,6 +40,7 @@ def atomic_write(
     path = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
+        os.fchmod(fd, 0o666 & ~_umask())  # mkstemp's 0600 would outlive the rename
         with os.fdopen(fd, mode, **({} if "b" in mode else {"newline": ""})) as f:
             write(f)
             f.flush()
@@ -43,6 +51,17 @@ def atomic_write(
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def _umask() -> int:
+    """The process's umask (Linux reads it without changing it; elsewhere it is set back)."""
+    with contextlib.suppress(OSError, ValueError):
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
 
 
 def write_text(path: str | os.PathLike[str], text: str) -> None:
@@ -85,3 +104,144 @@ def atomic_output(out_dir: str | os.PathLike[str]) -> Iterator[Path]:
         shutil.rmtree(old, ignore_errors=True)
     else:
         tmp.rename(out_dir)
+
+
+# ---------------------------------------------------------------- output folders
+
+
+class OutputError(ValueError):
+    """An output folder that may not or cannot be written; str() is one line naming it."""
+
+
+@dataclass(frozen=True)
+class OutputKind:
+    """What one command writes into its output folder, so that an existing folder is
+    replaced or resumed only when it is that command's own.
+
+    what:    "a run", "a sweep", ... (for messages)
+    files:   glob patterns of every entry the command writes (hidden temporaries included)
+    markers: entries a non-empty folder must hold to be one of these (a run: config.yaml and
+             metrics.json); () for resumable folders, which a kill may leave with anything
+    """
+
+    what: str
+    files: tuple[str, ...]
+    markers: tuple[str, ...] = ()
+    replaced: bool = False  # the folder is replaced as a whole (atomic_output), not resumed
+
+    def owns(self, name: str) -> bool:
+        return any(fnmatch.fnmatchcase(name, p) for p in (*self.files, *HIDDEN_OURS))
+
+
+# Hidden entries our own writers leave when killed: atomic_write's temporaries, locks.
+HIDDEN_OURS = (".*.tmp", ".lock")
+
+
+def check_output(out_dir: str | os.PathLike[str], kind: OutputKind) -> Path:
+    """`out_dir` as an absolute path, if this command may write it; else OutputError.
+
+    It may be a folder that does not exist yet (below a writable one), an empty folder, or a
+    folder of `kind` holding nothing but `kind.files`. It may not be a file, the working
+    directory or one above it, or a mount point. Nothing is written (a writable place is
+    proven by creating and removing a hidden folder)."""
+    given = Path(out_dir)
+    path = Path(os.path.abspath(given))
+    real, cwd = path.resolve(), Path.cwd().resolve()
+    if real == cwd or real in cwd.parents:
+        raise OutputError(f"{given}: is the working directory or holds it; use a new folder")
+    if path.is_symlink() and not path.exists():
+        raise OutputError(f"{given}: is a broken symbolic link")
+    if path.exists():
+        if not path.is_dir():
+            raise OutputError(f"{given}: is a file, not a folder; use a new folder")
+        if os.path.ismount(real):
+            raise OutputError(f"{given}: is a mount point; use a folder inside it")
+        entries = sorted(p.name for p in path.iterdir())
+        foreign = [name for name in entries if not kind.owns(name)]
+        if foreign:
+            raise OutputError(
+                f"{given}: holds files that are not {kind.what}'s ({_names(foreign)}); "
+                "use an empty or a new folder"
+            )
+        missing = [m for m in kind.markers if m not in entries]
+        if entries and missing:
+            raise OutputError(
+                f"{given}: is not {kind.what}'s folder (no {', '.join(missing)}); "
+                "use an empty or a new folder"
+            )
+        _probe(given, real.parent if kind.replaced else real)
+    else:
+        parent = path.parent
+        while not parent.exists() and not parent.is_symlink():
+            parent = parent.parent
+        if not parent.is_dir():
+            raise OutputError(f"{given}: {parent} is a file, not a folder")
+        _probe(given, parent)
+    return path
+
+
+def _names(names: list[str]) -> str:
+    return ", ".join(names[:3]) + (f" and {len(names) - 3} more" if len(names) > 3 else "")
+
+
+def _probe(given: Path, folder: Path) -> None:
+    """OutputError unless a folder can be created (and removed) in `folder`."""
+    try:
+        os.rmdir(tempfile.mkdtemp(prefix=".cosim-probe-", dir=folder))
+    except OSError as error:
+        raise OutputError(f"{given}: cannot write in {folder} ({error.strerror})") from None
+
+
+@contextlib.contextmanager
+def claim_output(out_dir: str | os.PathLike[str], kind: OutputKind) -> Iterator[Path]:
+    """Hold `out_dir` for one command: checked again (check_output), its parent created, and
+    locked so that a second command into it gets an OutputError instead of racing the first.
+    Leftovers of killed commands into it (atomic_output's hidden siblings of a dead process)
+    are removed. The lock is a hidden file beside the folder, removed on exit."""
+    path = check_output(out_dir, kind)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    lock = path.parent / f".{path.name}.lock"
+    with _flock(lock, f"{out_dir}: another command is writing this folder"):
+        check_output(out_dir, kind)  # what a command that just finished left is checked too
+        ours = (f".{path.name}.partial", f".{path.name}.old")
+        for sibling in path.parent.glob(f".{glob.escape(path.name)}.*-*"):
+            stem, _, pid = sibling.name.rpartition("-")
+            if stem in ours and pid.isdigit() and not _alive(int(pid)):
+                shutil.rmtree(sibling, ignore_errors=True)
+        yield path
+
+
+@contextlib.contextmanager
+def _flock(path: Path, busy: str) -> Iterator[None]:
+    """An exclusive lock on the file `path` (created; removed on exit), or OutputError(busy).
+    The OS drops the lock when its process dies, however it dies."""
+    while True:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            raise OutputError(busy) from None
+        try:  # the file may have been removed by its last holder before we locked it
+            same = os.fstat(fd).st_ino == os.stat(path).st_ino
+        except FileNotFoundError:
+            same = False
+        if same:
+            break
+        os.close(fd)
+    try:
+        yield
+    finally:
+        with contextlib.suppress(OSError):
+            path.unlink()
+        os.close(fd)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True  # someone else's process
+    return True

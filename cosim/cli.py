@@ -16,11 +16,14 @@ EXIT_INTERRUPTED = 130
 
 def _user_errors() -> tuple[type[BaseException], ...]:
     """Exceptions that mean 'the input is wrong' (each carries a one-line message)."""
+    from cosim.atomic import OutputError
     from cosim.config.io import ConfigError
     from cosim.road.net import RouteError
     from cosim.sim.traffic import TrafficError
 
-    errors: list[type[BaseException]] = [ConfigError, RouteError, TrafficError, FileNotFoundError]
+    errors: list[type[BaseException]] = [
+        ConfigError, RouteError, TrafficError, OutputError, FileNotFoundError
+    ]  # fmt: skip
     return tuple(errors)
 
 

@@ -21,12 +21,12 @@ from typing import Protocol
 
 import cv2
 
-from cosim.atomic import atomic_output
+from cosim.atomic import atomic_output, check_output, claim_output
 from cosim.bridge import HostPose, SimulationError
 from cosim.controller.base import LaneLayout, Observation
 from cosim.controller.registry import DRIVERS, make_driver
 from cosim.experiment.config import RunConfig
-from cosim.experiment.recording import Recorder
+from cosim.experiment.recording import RUN_OUTPUTS, Recorder
 from cosim.experiment.scene import Scene, initial_car, open_bridge, prepare, resolve_checkpoint
 from cosim.experiment.video import Video
 from cosim.perception.seam import Perceived, RateLimited
@@ -170,12 +170,14 @@ def simulate(scene: Scene, recorder: StepRecorder) -> dict:
 def run(cfg: RunConfig, out_dir: str | Path) -> dict:
     """Run one experiment into out_dir (written atomically); returns metrics.json's content.
 
-    Bad input raises (ConfigError, RouteError, TrafficError) before anything is written; a SUMO
-    failure mid-run is reported as status "failed" with its reason.
+    Bad input raises (ConfigError, RouteError, TrafficError, OutputError: out_dir is not a
+    run's folder, cannot be written, or another run is writing it) before anything is written;
+    a SUMO failure mid-run is reported as status "failed" with its reason.
     """
+    check_output(out_dir, RUN_OUTPUTS)
     scene = prepare(cfg)
     wall0 = time.perf_counter()
-    with atomic_output(out_dir) as tmp:
+    with claim_output(out_dir, RUN_OUTPUTS), atomic_output(out_dir) as tmp:
         recorder = Recorder(tmp, cfg, scene.road)
         try:
             summary = simulate(scene, recorder)

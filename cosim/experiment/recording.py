@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from cosim.atomic import write_json
+from cosim.atomic import OutputKind, write_json
 from cosim.config.io import to_dict
 from cosim.sensing.affordance import GroundTruth
 from cosim.sim.state import HostCommand, Snapshot
@@ -22,6 +22,14 @@ from cosim.units import KMH_PER_MPS
 
 COLLISION_COLUMNS = ("t_s", "a", "b", "kind", "rel_speed_mps", "source", "damage")
 TRAJECTORY_COLUMNS = ("t_s", "id", "x_m", "y_m", "yaw_rad", "speed_mps", "length_m", "width_m")
+# Every file a run's folder may hold: `--out` replaces only a folder of these (cosim.atomic).
+RUN_OUTPUTS = OutputKind(
+    "a run",
+    files=("config.yaml", "metrics.json", "collisions.csv", "run.png", "trajectories.csv.gz",
+           "camera.mp4", "sumo.log", "error.txt"),
+    markers=("config.yaml", "metrics.json"),
+    replaced=True,
+)  # fmt: skip
 
 
 def count_lane_changes(road, rows: np.ndarray, step_s: float, settle_s: float = 1.0) -> int:

@@ -32,12 +32,17 @@ from typing import Any
 
 import yaml
 
-from cosim.atomic import write_text
-from cosim.config.io import ConfigError, to_dict
+from cosim.atomic import OutputKind, check_output, write_text
+from cosim.config.io import ConfigError, first_difference, to_dict
 from cosim.experiment.config import config_from_dict
+from cosim.experiment.recording import RUN_OUTPUTS
 from cosim.sensing.affordance import PAPER5_NAMES
 from cosim.sweeps.spec import Point, Sweep, value_text
 
+# What a sweep folder holds; `--out` resumes only such a folder (or an empty or new one).
+SWEEP_OUTPUTS = OutputKind(
+    "a sweep", files=("runs", "results.csv", "sweep.yaml", "base.yaml", "sweep.log")
+)
 METRIC_COLUMNS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("status", ("status",)),
     ("collisions_total", ("collisions", "total")),
@@ -134,6 +139,8 @@ def _clean_stale(out_dir: Path) -> None:
     for entry in (out_dir / "runs").glob(".*"):
         if ".partial-" in entry.name or ".old-" in entry.name:
             shutil.rmtree(entry, ignore_errors=True)
+        elif entry.name.endswith(".lock"):  # a killed point's (claim_output)
+            entry.unlink(missing_ok=True)
     for entry in out_dir.glob(".*.tmp-*"):
         entry.unlink(missing_ok=True)
 
@@ -152,7 +159,7 @@ def _check_same_config(folder: Path, point: Point) -> None:
     except (OSError, yaml.YAMLError):
         old = None
     new = to_dict(config_from_dict(point.data))
-    found = _first_difference(old, new) if isinstance(old, dict) else ("config.yaml", None, None)
+    found = first_difference(old, new) if isinstance(old, dict) else ("config.yaml", None, None)
     if found is None:
         return
     key, was, now = (found[0], *(_short(value_text(v)) for v in found[1:]))
@@ -164,18 +171,6 @@ def _check_same_config(folder: Path, point: Point) -> None:
 
 def _short(text: str) -> str:
     return text if len(text) <= 40 else text[:37] + "..."
-
-
-def _first_difference(old: Any, new: Any, prefix: str = "") -> tuple[str, Any, Any] | None:
-    """The first differing key path; a key on one side only (the code gained or lost a config
-    key since that run) does not count: its default is taken to be the old behaviour."""
-    if isinstance(old, dict) and isinstance(new, dict):
-        for key in sorted(set(old) & set(new), key=str):
-            found = _first_difference(old[key], new[key], f"{prefix}{key}.")
-            if found is not None:
-                return found
-        return None
-    return None if old == new else (prefix.rstrip("."), old, new)
 
 
 def _log(out_dir: Path, text: str) -> None:
@@ -222,8 +217,13 @@ def run_sweep(
         backends.check_ray()
     elif backend != "local":
         raise ConfigError(f"--backend: expected local or ray, got {backend!r}")
-    out_dir = Path(out_dir).resolve()
+    out_dir = check_output(out_dir, SWEEP_OUTPUTS)
     runs = out_dir / "runs"
+    if runs.is_dir():
+        for entry in runs.iterdir():  # a point's folder is a run's (or a killed run's leftover)
+            if entry.name.startswith(".") and ("partial-" in entry.name or ".old-" in entry.name):
+                continue
+            check_output(entry, RUN_OUTPUTS)
     runs.mkdir(parents=True, exist_ok=True)
     with _locked(out_dir):
         _clean_stale(out_dir)
