@@ -24,6 +24,13 @@ def _user_errors() -> tuple[type[BaseException], ...]:
     errors: list[type[BaseException]] = [
         ConfigError, RouteError, TrafficError, OutputError, FileNotFoundError
     ]  # fmt: skip
+    # A module not loaded raised nothing: its errors are caught without importing it (torch).
+    for module, name in (
+        ("cosim.perception.checkpoint", "CheckpointError"),
+        ("cosim.perception.training.store", "DatasetError"),
+    ):
+        if module in sys.modules:
+            errors.append(getattr(sys.modules[module], name))
     return tuple(errors)
 
 

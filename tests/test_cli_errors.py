@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import subprocess
+from pathlib import Path
 
 import pytest
 import sumolib
@@ -100,3 +101,110 @@ def test_missing_checkpoint(tmp_path, capsys) -> None:
 def test_missing_experiment_file(tmp_path, capsys) -> None:
     code = main(["run", str(tmp_path / "missing.yaml")])
     assert code == 2 and "no such file" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------- checkpoints, eval, train
+
+
+@pytest.fixture(scope="module")
+def perception_files(tmp_path_factory) -> Path:
+    """A tiny dataset and checkpoints: a good one, and ones that do not fit their model."""
+    import numpy as np
+    import torch
+
+    from cosim.perception.checkpoint import read_checkpoint, save_checkpoint
+    from cosim.perception.models import build_model
+    from cosim.perception.training.store import DatasetWriter
+    from cosim.sensing.affordance import LABEL_NAMES
+
+    d = tmp_path_factory.mktemp("perception")
+    with DatasetWriter(d / "data", height=30, width=40, shard_size=4) as writer:
+        for i in range(4):
+            image = np.full((30, 40, 3), 40 * i, np.uint8)
+            writer.append(image, dict.fromkeys(LABEL_NAMES, 0.1), track="t", scenario="s", t_s=i)
+    kwargs = {"input_size": [30, 40], "widths": [8, 8, 8]}
+    meta = {"model": "compact", "model_kwargs": kwargs, "indicator_set": "paper5",
+            "input_size": [30, 40], "mean": [0.5] * 3, "std": [0.25] * 3,
+            "manifest": {"camera": {"width_px": 40, "height_px": 30}}}  # fmt: skip
+    torch.manual_seed(0)
+    save_checkpoint(d / "good.pt", build_model("compact", **kwargs), meta)
+    wider = build_model("compact", input_size=(30, 40), widths=(16, 16, 16))
+    save_checkpoint(d / "unfit.pt", wider, meta)
+    payload = read_checkpoint(d / "good.pt")
+    torch.save({**payload, "meta": {**meta, "model": "nonesuch"}}, d / "unknown.pt")
+    torch.save({**payload, "meta": {**meta, "input_size": [60, 90]}}, d / "size.pt")
+    (d / "random.pt").write_bytes(np.random.default_rng(0).bytes(5000))
+    return d
+
+
+@pytest.mark.parametrize(
+    ("name", "message"),
+    [
+        ("unfit.pt", "weights do not fit model 'compact' (Error(s) in loading state_dict"),
+        ("unknown.pt", "unknown model 'nonesuch' (known: alexnet_plus, compact"),
+        ("size.pt", "model 'compact' does not take its input_size 60x90"),
+        ("random.pt", "random.pt: not a checkpoint (not a torch file)"),
+    ],
+)
+def test_a_checkpoint_that_cannot_run_is_refused_before_the_run(
+    tmp_path, capsys, perception_files, name, message
+) -> None:
+    path = perception_files / name
+    code, err = _run(
+        tmp_path, capsys, "--set", "perception.kind=cnn", "--set", f"perception.checkpoint={path}"
+    )
+    assert code == 2 and message in err and err.startswith("error: perception.checkpoint:")
+    assert len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "out").exists()
+
+
+def _cli(capsys, *args: str) -> tuple[int, str]:
+    code = main(list(args))
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) <= 1 and "Traceback" not in err, err
+    return code, err
+
+
+def test_eval_and_train_refuse_bad_input_in_one_line(tmp_path, capsys, perception_files) -> None:
+    d, out = perception_files, tmp_path / "o"
+    data = str(d / "data")
+    code, err = _cli(capsys, "eval", str(d / "random.pt"), "--data", data, "--out", str(out))
+    assert code == 2 and "random.pt: not a checkpoint (not a torch file)" in err
+    code, err = _cli(capsys, "eval", str(d / "good.pt"), "--data", str(tmp_path), "--out", str(out))
+    assert code == 2 and "no manifest (not a dataset" in err
+    code, err = _cli(capsys, "eval", str(d / "unfit.pt"), "--data", data, "--out", str(out))
+    assert code == 2 and "weights do not fit" in err
+    assert not out.exists()
+    cfg = tmp_path / "train.yaml"
+    cfg.write_text(f"data: {tmp_path / 'nowhere'}\nprogress: false\n")
+    code, err = _cli(capsys, "train", str(cfg), "--out", str(tmp_path / "T"))
+    assert code == 2 and "nowhere/manifest.json: no manifest" in err
+    code, err = _cli(capsys, "train", str(cfg), "--out", str(tmp_path / "T"), "--data", data,
+                     "--set", "model_kwargs={wings: 2}")  # fmt: skip
+    assert code == 2 and "model_kwargs: model 'compact' does not take them" in err
+    code, err = _cli(capsys, "train", str(cfg), "--out", str(tmp_path / "T"), "--data", data,
+                     "--set", "model=resnet")  # fmt: skip
+    assert code == 2 and "model: unknown model 'resnet'" in err
+    assert not (tmp_path / "T").exists()
+
+
+def test_eval_writes_only_its_out_folder(tmp_path, capsys, perception_files) -> None:
+    """The checkpoint is an input: never written, so a read-only one evaluates too."""
+    d = tmp_path / "inputs"
+    d.mkdir()
+    checkpoint = d / "test.pt"
+    checkpoint.write_bytes((perception_files / "good.pt").read_bytes())
+    checkpoint.chmod(0o444)
+    before = {p.name: p.read_bytes() for p in d.iterdir()}
+    out = tmp_path / "eval"
+    code, _ = _cli(capsys, "eval", str(checkpoint), "--data", str(perception_files / "data"),
+                   "--out", str(out))  # fmt: skip
+    assert code == 0
+    assert {p.name: p.read_bytes() for p in d.iterdir()} == before
+    assert sorted(p.name for p in out.iterdir()) == ["smae.json", "smae.md"]
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("x")
+    code, err = _cli(capsys, "eval", str(checkpoint), "--data", str(perception_files / "data"),
+                     "--out", str(mine))  # fmt: skip
+    assert code == 2 and "holds files that are not an evaluation's (notes.txt)" in err

@@ -89,13 +89,14 @@ def test_train_writes_log_checkpoint_and_evaluates(tiny_data: Path, tmp_path: Pa
     assert set(meta["smae"]["val"]) >= set(PAPER5_NAMES)
     assert torch.count_nonzero(model.fc.weight) > 0  # fine-tuned away from zero
 
+    before = final.read_bytes()
     result = evaluate(final, tiny_data, tmp_path / "eval")
     saved = json.loads((tmp_path / "eval" / "smae.json").read_text())
     assert set(PAPER5_NAMES) <= set(saved) and saved["frames"] == 16
     assert saved["angle"] == pytest.approx(result["angle"]) and saved["frames_per_s"] > 0
     table = (tmp_path / "eval" / "smae.md").read_text()
     assert "| toMiddle |" in table and "GoogLeNet+" in table and "0.347" in table
-    assert load_checkpoint(final)[1]["smae"]["tiny"]["d2"] == pytest.approx(result["d2"])
+    assert final.read_bytes() == before  # the checkpoint is an input: never written
 
     predictor = Predictor(final, num_threads=1)
     frame = np.load(tiny_data / "frames_00000.npy")[3]
@@ -189,7 +190,7 @@ def test_deepdriving14_evaluation_maps_dists(tiny_data: Path, tmp_path: Path) ->
         "std": [0.25] * 3,
     }
     path = save_checkpoint(tmp_path / "dd.pt", model, meta)
-    result = evaluate(path, tiny_data, tmp_path / "eval", record=False)
+    result = evaluate(path, tiny_data, tmp_path / "eval")
     assert result["d1"] == result["dist_ll"] and result["d3"] == result["dist_rr"]
     assert result["to_middle"] is None and "fast" in result
     assert "| fast |" in (tmp_path / "eval" / "smae.md").read_text()

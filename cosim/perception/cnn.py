@@ -16,7 +16,7 @@ import numpy as np
 
 from cosim.camera.model import CameraConfig
 from cosim.config.io import ConfigError, build
-from cosim.perception.checkpoint import read_checkpoint
+from cosim.perception.checkpoint import load_checkpoint
 from cosim.perception.predictor import Predictor
 from cosim.perception.seam import Perceived
 from cosim.render import render
@@ -42,10 +42,11 @@ def checkpoint_camera(meta: dict, path: str | Path) -> CameraConfig:
 
 
 def check_compatible(checkpoint: str | Path, reads: str) -> dict:
-    """The checkpoint's metadata; ConfigError if it is unusable or estimates another indicator
-    set than `reads` (a driver's DriverEntry.reads; "truth": any set will do)."""
-    try:
-        meta = read_checkpoint(checkpoint).get("meta", {})
+    """The checkpoint's metadata; ConfigError if it is unusable (unreadable, weights that do not
+    fit its model, a model that does not run at its input_size, no valid camera) or estimates
+    another indicator set than `reads` (a driver's DriverEntry.reads; "truth": any set)."""
+    try:  # the model is built, its weights loaded and one frame run: a misfit fails here
+        meta = load_checkpoint(checkpoint)[1]
         checkpoint_camera(meta, checkpoint)
     except ValueError as error:
         raise ConfigError(f"perception.checkpoint: {error}") from None

@@ -18,7 +18,7 @@ from torch.utils.data import Dataset, Sampler
 
 from cosim.perception.inputs import Normaliser
 from cosim.perception.targets import encode
-from cosim.perception.training.store import read_labels, read_manifest
+from cosim.perception.training.store import DatasetError, read_labels, read_manifest
 
 
 def channel_stats(
@@ -110,9 +110,9 @@ class FrameDataset(Dataset):
             try:
                 shard = np.load(path, mmap_mode="r")
             except (OSError, ValueError) as e:
-                raise ValueError(f"{path}: shard unreadable ({type(e).__name__}: {e})") from None
+                raise DatasetError(f"{path}: shard unreadable ({type(e).__name__}: {e})") from None
             if shard.dtype != np.uint8 or shard.shape != (s["count"], *want):
-                raise ValueError(
+                raise DatasetError(
                     f"{path}: {shard.dtype} {shard.shape}, manifest says "
                     f"uint8 {(s['count'], *want)}"
                 )

@@ -7,7 +7,6 @@ DeepDriving names are reported too and dist_ll / dist_mm / dist_rr also stand as
 
 from __future__ import annotations
 
-import json
 import os
 import time
 from collections.abc import Mapping
@@ -19,7 +18,8 @@ import torch
 from torch import nn
 from torch.utils.data import DataLoader
 
-from cosim.perception.checkpoint import load_checkpoint, update_meta
+from cosim.atomic import OutputKind, check_output, write_json, write_text
+from cosim.perception.checkpoint import load_checkpoint
 from cosim.perception.predictor import fuse_for_inference
 from cosim.perception.targets import DEEPDRIVING_TO_PAPER, DIST_NAMES, decode, indicator_names
 from cosim.perception.training.dataset import FrameDataset
@@ -106,6 +106,13 @@ def smae_markdown(
     return "\n".join(lines) + "\n"
 
 
+# What an evaluation writes; `--out` may also be a training run's folder (train.TRAIN_OUTPUTS).
+EVAL_OUTPUTS = OutputKind(
+    "an evaluation",
+    files=("smae.json", "smae.md", "last.pt", "model.pt", "loss.csv", "val.csv", "loss.png"),
+)
+
+
 def evaluate(
     checkpoint: str | os.PathLike[str],
     data_dir: str | os.PathLike[str],
@@ -114,13 +121,14 @@ def evaluate(
     batch_size: int = 64,
     device: str = "auto",
     num_threads: int | None = None,
-    record: bool = True,
 ) -> dict[str, Any]:
     """Write out_dir/smae.json and smae.md for a checkpoint on a dataset; returns the json dict.
 
-    With record=True the result is also stored in the checkpoint's meta under
-    smae[<dataset folder name>].
+    The checkpoint and the dataset are only read. Bad input (an output folder of someone
+    else's or not writable, an unusable checkpoint, a folder that is not a dataset) raises
+    OutputError, CheckpointError or DatasetError before anything is written.
     """
+    check_output(out_dir, EVAL_OUTPUTS)
     if num_threads:
         torch.set_num_threads(num_threads)
     dev = torch.device(
@@ -151,11 +159,8 @@ def evaluate(
     }
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    (out_dir / "smae.json").write_text(json.dumps(result, indent=2) + "\n")
-    table = smae_markdown(result, f"{meta['model']} (ours)", meta["indicator_set"])
-    (out_dir / "smae.md").write_text(table)
-    if record:
-        names = [*indicator_names(meta["indicator_set"]), *PAPER5_NAMES]
-        entry = {k: result[k] for k in dict.fromkeys(names)} | {"frames": len(dataset)}
-        update_meta(checkpoint, smae={**meta.get("smae", {}), Path(data_dir).name: entry})
+    write_json(out_dir / "smae.json", result)
+    write_text(
+        out_dir / "smae.md", smae_markdown(result, f"{meta['model']} (ours)", meta["indicator_set"])
+    )
     return result

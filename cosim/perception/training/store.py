@@ -48,6 +48,10 @@ _RESERVED = {
 }
 
 
+class DatasetError(ValueError):
+    """A folder that is not a (complete, consistent) dataset; str() is one line naming it."""
+
+
 def shard_name(k: int) -> str:
     return f"frames_{k:05d}.npy"
 
@@ -59,7 +63,7 @@ def _read_rows(root: Path) -> list[list[str]]:
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     if not rows or tuple(rows[0]) != COLUMNS:
-        raise ValueError(f"{path}: header is not {','.join(COLUMNS)}")
+        raise DatasetError(f"{path}: header is not {','.join(COLUMNS)}")
     return rows[1:]
 
 
@@ -234,28 +238,28 @@ class DatasetWriter:
 
 
 def read_manifest(root: str | os.PathLike[str]) -> dict[str, Any]:
-    """The manifest of a complete dataset; a one-line ValueError if missing or inconsistent."""
+    """The manifest of a complete dataset; a one-line DatasetError if missing or inconsistent."""
     path = Path(root) / MANIFEST
     if not path.is_file():
-        raise ValueError(f"{path}: no manifest (not a dataset, or its collection did not finish)")
+        raise DatasetError(f"{path}: no manifest (not a dataset, or its collection did not finish)")
     try:
         manifest = json.loads(path.read_text())
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise ValueError(f"{path}: unreadable manifest ({type(e).__name__}: {e})") from None
+        raise DatasetError(f"{path}: unreadable manifest ({type(e).__name__}: {e})") from None
     need = ("format", "version", "height", "width", "channel_order", "count", "shards")
     if not isinstance(manifest, dict) or any(k not in manifest for k in need):
-        raise ValueError(f"{path}: manifest lacks one of {', '.join(need)}")
+        raise DatasetError(f"{path}: manifest lacks one of {', '.join(need)}")
     if manifest["format"] != DATASET_FORMAT or manifest["version"] != DATASET_VERSION:
-        raise ValueError(
+        raise DatasetError(
             f"{path}: format {manifest['format']!r} v{manifest['version']}, "
             f"expected {DATASET_FORMAT!r} v{DATASET_VERSION}"
         )
     try:
         total = sum(int(s["count"]) for s in manifest["shards"] if str(s["file"]))
     except (KeyError, TypeError, ValueError):
-        raise ValueError(f"{path}: shards must be a list of {{file, count}}") from None
+        raise DatasetError(f"{path}: shards must be a list of {{file, count}}") from None
     if total != manifest["count"]:
-        raise ValueError(f"{path}: shard counts do not add up to count {manifest['count']}")
+        raise DatasetError(f"{path}: shard counts do not add up to count {manifest['count']}")
     return manifest
 
 
@@ -265,7 +269,7 @@ def read_labels(root: str | os.PathLike[str]) -> dict[str, np.ndarray]:
     count = read_manifest(root)["count"]
     rows = _read_rows(root)
     if len(rows) != count:
-        raise ValueError(f"{root / LABELS}: {len(rows)} rows, manifest count is {count}")
+        raise DatasetError(f"{root / LABELS}: {len(rows)} rows, manifest count is {count}")
     out: dict[str, np.ndarray] = {}
     try:
         cols = list(zip(*rows, strict=True)) if rows else [()] * len(COLUMNS)
@@ -273,5 +277,5 @@ def read_labels(root: str | os.PathLike[str]) -> dict[str, np.ndarray]:
             kind = {"shard": np.int64, "index": np.int64, "track": str, "scenario": str}
             out[name] = np.array(col, dtype=kind.get(name, np.float64))
     except ValueError as e:  # a short row or a non-number
-        raise ValueError(f"{root / LABELS}: malformed table ({e})") from None
+        raise DatasetError(f"{root / LABELS}: malformed table ({e})") from None
     return out

@@ -28,6 +28,8 @@ from torch import nn
 from torch.utils.data import DataLoader
 from tqdm import tqdm
 
+from cosim.atomic import OutputKind, check_output, claim_output
+from cosim.config.io import ConfigError
 from cosim.perception.checkpoint import model_from_checkpoint, read_checkpoint, save_checkpoint
 from cosim.perception.models import build_model, builder_kwargs, last_fc_layers, takes_input_size
 from cosim.perception.targets import Slot, masked_weighted_mae, per_slot_mae, slots
@@ -95,25 +97,59 @@ def _check_resumable(
         f"{k}: {old.get(k)!r} -> {v!r}" for k, v in now.items() if k not in free and old.get(k) != v
     ]
     if diff:
-        raise ValueError(f"cannot resume with a different config ({'; '.join(diff)})")
+        raise ConfigError(f"cannot resume with a different config ({'; '.join(diff)})")
     if meta["manifest"] != manifest:
-        raise ValueError("cannot resume: the dataset's manifest differs from the checkpoint's")
+        raise ConfigError("cannot resume: the dataset's manifest differs from the checkpoint's")
+
+
+# Every file of a training run's folder: `--out` resumes only such a folder (or a new one).
+TRAIN_OUTPUTS = OutputKind(
+    "a training run", files=("last.pt", "model.pt", "loss.csv", "val.csv", "loss.png")
+)
 
 
 def train(
     config: TrainConfig, data_dir: str | os.PathLike[str], out_dir: str | os.PathLike[str]
 ) -> Path:
-    """Train (or resume training) into out_dir; returns model.pt, or last.pt if stopped early."""
+    """Train (or resume training) into out_dir; returns model.pt, or last.pt if stopped early.
+
+    Bad input (an output folder of someone else's or not writable, a folder that is not a
+    dataset, an unusable init_from or last.pt, model_kwargs the model does not take, a
+    device that is not here, a resume with another config) raises a one-line error (ConfigError,
+    OutputError, DatasetError, CheckpointError) and leaves no folder behind."""
     cfg = config.resolved()
     data_dir, out_dir = Path(data_dir), Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
+    check_output(out_dir, TRAIN_OUTPUTS)
+    manifest = read_manifest(data_dir)
+    if cfg.device.startswith("cuda") and not torch.cuda.is_available():
+        raise ConfigError(f"device: {cfg.device} is not available on this machine")
+    try:
+        build_model(cfg.model, **_model_kwargs(cfg))
+    except (TypeError, ValueError, RuntimeError) as error:
+        first = (str(error).strip().splitlines() or [""])[0]
+        raise ConfigError(
+            f"model_kwargs: model {cfg.model!r} does not take them ({first})"
+        ) from None
+    if cfg.init_from:
+        read_checkpoint(cfg.init_from)
+    with claim_output(out_dir, TRAIN_OUTPUTS):
+        created = not out_dir.exists()
+        out_dir.mkdir(parents=True, exist_ok=True)
+        try:
+            return _train(cfg, data_dir, manifest, out_dir)
+        except BaseException:
+            if created and not any(out_dir.iterdir()):
+                out_dir.rmdir()
+            raise
+
+
+def _train(cfg: TrainConfig, data_dir: Path, manifest: dict[str, Any], out_dir: Path) -> Path:
     last_path, val_csv = out_dir / "last.pt", out_dir / "val.csv"
     device = torch.device(
         ("cuda" if torch.cuda.is_available() else "cpu") if cfg.device == "auto" else cfg.device
     )
     if cfg.num_threads:
         torch.set_num_threads(cfg.num_threads)
-    manifest = read_manifest(data_dir)
     used = slots(cfg.indicator_set)
     log = LossLog(out_dir / "loss.csv", [s.name for s in used])
     end = cfg.total_iters
