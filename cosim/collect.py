@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import json
 import math
+import shutil
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,10 +29,10 @@ from typing import Any
 import numpy as np
 from tqdm import tqdm
 
-from cosim.atomic import write_json
+from cosim.atomic import OutputKind, check_output, claim_output, write_json
 from cosim.camera.appearance import Appearance, random_appearance
 from cosim.camera.model import CameraConfig
-from cosim.config.io import load_config, param, to_dict
+from cosim.config.io import ConfigError, first_difference, load_config, param, to_dict
 from cosim.experiment.config import RunConfig, config_from_dict
 from cosim.experiment.loop import simulate
 from cosim.experiment.scene import prepare
@@ -44,6 +45,7 @@ from cosim.sim.state import Snapshot, VehicleState
 
 TRAINING_TRACKS = ("chicanes", "esses", "hairpins", "kidney", "oval", "right_angles", "sweepers")
 PROGRESS = "episodes.json"
+EPISODE_DIR = ".episode"  # the running episode's sumo.log, removed when the collection ends
 AGENT_VIEW_SUFFIX = "@agent"  # scenario tag of frames seen from an Agent's camera
 
 
@@ -256,12 +258,51 @@ def _finished(out: Path) -> dict[str, Any]:
     return json.loads(path.read_text()) if path.is_file() else {"episodes": [], "shards": 0}
 
 
+# Every entry of a collection's folder: `--out` resumes only such a folder (or a new one).
+COLLECT_OUTPUTS = OutputKind(
+    "a collection",
+    files=("frames_*.npy", "labels.csv", "manifest.json", PROGRESS, EPISODE_DIR),
+)
+
+
 def collect(cfg: CollectConfig, out: str | Path, *, progress: bool = True) -> Path:
-    """Collect (or resume collecting) the dataset of `cfg` into `out`; returns the folder."""
+    """Collect (or resume collecting) the dataset of `cfg` into `out`; returns the folder.
+
+    Bad input raises before anything is written: a network, route or Agent count that does
+    not work (prepare), an output folder of someone else's or not writable (OutputError), a
+    folder collected with another configuration (ConfigError)."""
     out = Path(out)
+    check_output(out, COLLECT_OUTPUTS)
     plan = episodes(cfg)
     for ep in plan:  # every network, route and Agent count checked before any frame
         prepare(ep.run)
+    _check_same_collection(out, cfg)
+    with claim_output(out, COLLECT_OUTPUTS):
+        _check_same_collection(out, cfg)  # one that finished meanwhile
+        _collect(cfg, out, plan, progress)
+        shutil.rmtree(out / EPISODE_DIR, ignore_errors=True)
+    return out
+
+
+def _check_same_collection(out: Path, cfg: CollectConfig) -> None:
+    """A collection resumes only with the configuration it was started with (episodes.json,
+    or a complete dataset's manifest, records it)."""
+    now = json.loads(json.dumps(to_dict(cfg)))
+    for name, key in ((PROGRESS, "config"), ("manifest.json", "collect_config")):
+        try:
+            old = json.loads((out / name).read_text()).get(key)
+        except (OSError, ValueError, AttributeError):
+            continue
+        found = first_difference(old, now) if old is not None else None
+        if found is not None:
+            key_path, was, new = found
+            raise ConfigError(
+                f"{out}: was collected with another configuration ({key_path}: {was!r} there, "
+                f"{new!r} now); use another --out, or delete that folder to collect it again"
+            )
+
+
+def _collect(cfg: CollectConfig, out: Path, plan: list[Episode], progress: bool) -> None:
     done = _finished(out) if out.is_dir() else {"episodes": [], "shards": 0}
     if out.is_dir():
         # Drop shards of an episode that did not finish: the writer keeps whole shards only.
@@ -291,7 +332,7 @@ def collect(cfg: CollectConfig, out: str | Path, *, progress: bool = True) -> Pa
     t0, frames = time.perf_counter(), 0
     for ep in todo:
         scene = prepare(ep.run)
-        tmp = out / ".episode"
+        tmp = out / EPISODE_DIR
         tmp.mkdir(exist_ok=True)
         recorder = FrameRecorder(writer, ep, cfg, scene.road, tmp)
         simulate(scene, recorder)
@@ -299,10 +340,9 @@ def collect(cfg: CollectConfig, out: str | Path, *, progress: bool = True) -> Pa
         writer.flush()
         frames += recorder.frames
         shards = len(list(out.glob("frames_*.npy")))
-        done = {"episodes": [*done["episodes"], ep.key], "shards": shards}
+        done = {"episodes": [*done["episodes"], ep.key], "shards": shards, "config": to_dict(cfg)}
         write_json(out / PROGRESS, done)
         bar.update(1)
         bar.set_postfix(frames=writer.count, fps=f"{frames / (time.perf_counter() - t0):.0f}")
     bar.close()
     writer.close()
-    return out

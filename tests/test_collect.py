@@ -201,3 +201,38 @@ def test_frames_drawn_in_batches_are_the_frames_drawn_at_once(tmp_path, monkeypa
     assert files and files == sorted(p.name for p in batched.glob("frames_*.npy"))
     for name in files:
         assert (at_once / name).read_bytes() == (batched / name).read_bytes()
+
+
+def test_a_collection_resumes_only_with_its_own_configuration(tmp_path) -> None:
+    """Resuming with another seed would keep the old frames under a manifest claiming seed 7."""
+    from cosim.config.io import ConfigError, to_dict
+
+    cfg = load_collect_config(None, TINY)
+    out = tmp_path / "data"
+    out.mkdir()
+    progress = {"episodes": [], "shards": 0, "config": to_dict(cfg)}
+    (out / "episodes.json").write_text(json.dumps(progress))
+    with pytest.raises(ConfigError, match=r"data: was collected with another configuration "
+                       r"\(seed: 0 there, 7 now\)"):  # fmt: skip
+        collect(load_collect_config(None, [*TINY, "seed=7"]), out, progress=False)
+    (out / "episodes.json").unlink()
+    (out / "manifest.json").write_text(json.dumps({"collect_config": to_dict(cfg)}))
+    with pytest.raises(ConfigError, match=r"frame_every: 6 there, 4 now"):
+        collect(load_collect_config(None, [*TINY, "frame_every=4"]), out, progress=False)
+    assert [p.name for p in out.iterdir()] == ["manifest.json"]  # nothing written
+
+
+@pytest.mark.slow
+def test_a_finished_collection_leaves_no_episode_folder_and_plain_modes(tmp_path) -> None:
+    import os
+    import stat
+
+    cfg = load_collect_config(None, [*TINY[:4], "scenarios={zigzag: {duration_s: 2}}"])
+    old = os.umask(0o022)
+    try:
+        out = collect(cfg, tmp_path / "data", progress=False)
+    finally:
+        os.umask(old)
+    assert not (out / ".episode").exists() and not list(tmp_path.glob(".*"))
+    modes = {p.name: stat.S_IMODE(p.stat().st_mode) for p in out.iterdir()}
+    assert set(modes.values()) == {0o644}, modes
