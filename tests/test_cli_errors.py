@@ -61,7 +61,31 @@ def _run(tmp_path, capsys, *args: str) -> tuple[int, str]:
         (["--set", "host.car.mass_kg=-1400"], "host.car.mass_kg: expected a value >= 100"),
         (["--set", "host.car.wheelbase_m=1"], "host.car.cog_to_front_axle_m: 1.22 m is not"),
         (["--set", "perception.rate_hz=1000"], "perception.rate_hz: 1000 Hz is faster than"),
-    ],
+        # vType values SUMO refuses, with SUMO's reason (defect 9).
+        (
+            [
+                "--set",
+                "agents.profiles={fast: {maxSpeed: abc}}",
+                "--set",
+                "agents.behaviours={fast: 1.0}",
+            ],
+            "agents.profiles.fast: SUMO refuses this vType: Attribute 'maxSpeed' in definition of "
+            "vType 'fast' Invalid Number Format (double) abc.",
+        ),
+        (
+            ["--set", "agents.profiles={calm: {sigma: 2}}"],
+            "agents.profiles.calm: SUMO refuses this vType: Invalid Car-Following-Model Attribute "
+            "sigma. Only values between [0-1] are allowed",
+        ),
+        (
+            ["--set", "agents.profiles={calm: {maxSpeed: .nan}}"],
+            "agents.profiles.calm.maxSpeed: expected a finite number, got nan",
+        ),
+        (
+            ["--set", "agents.profiles={host: {maxSpeed: 30}}"],
+            "agents.profiles.host: is the Host's",
+        ),
+    ],  # fmt: skip
 )
 def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, args, message) -> None:
     code, err = _run(tmp_path, capsys, *args)

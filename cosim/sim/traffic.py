@@ -1,14 +1,18 @@
 """The Agents: behaviour profiles (SUMO vTypes), the mix, and where each Agent starts.
 
-A profile is any set of SUMO vType attributes (checked against SUMO's own XML schema, so a
-typo is an error before SUMO starts); `cosim/sim/behaviours.yaml` holds the shipped ones. The
+A profile is any set of SUMO vType attributes (names checked against SUMO's own XML schema,
+values by SUMO itself loading them, so a typo or a value SUMO refuses is an error before the
+run starts); `cosim/sim/behaviours.yaml` holds the shipped ones. The
 mix gives each profile's share of the Agents. Agents are spread evenly along the route over all
 lanes with at least `min_gap_m` bumper to bumper in a lane, and kept clear of the Host's start.
 """
 
 from __future__ import annotations
 
+import contextlib
 import math
+import subprocess
+import tempfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from functools import lru_cache
@@ -57,7 +61,74 @@ def load_profiles(extra: dict[str, dict[str, object]] | None = None) -> dict[str
             if key not in allowed or key == "id":
                 raise TrafficError(f"agents.profiles.{name}.{key}: unknown SUMO vType attribute")
         out[name] = {k: _xml_value(v) for k, v in attrs.items()}
+    check_profiles(out)
     return out
+
+
+def check_profiles(profiles: dict[str, dict[str, str]]) -> None:
+    """TrafficError, naming the profile and with SUMO's reason, unless SUMO accepts every
+    profile as a vType: each value a number where SUMO wants one, in SUMO's ranges."""
+    if "host" in profiles:
+        raise TrafficError("agents.profiles.host: is the Host's vType; give it another name")
+    for name, attrs in profiles.items():
+        for key, value in attrs.items():
+            number = 0.0
+            with contextlib.suppress(ValueError):
+                number = float(value)
+            if not math.isfinite(number):  # SUMO takes nan and inf for numbers
+                raise TrafficError(
+                    f"agents.profiles.{name}.{key}: expected a finite number, got {value}"
+                )
+    if _sumo_refuses(vtypes_xml(profiles, {})) is None:
+        return
+    for name, attrs in profiles.items():  # which one: SUMO's reason does not always say
+        reason = _sumo_refuses(vtypes_xml({name: attrs}, {}))
+        if reason is not None:
+            raise TrafficError(f"agents.profiles.{name}: SUMO refuses this vType: {reason}")
+    raise TrafficError(f"agents.profiles: SUMO refuses them together: {reason}")
+
+
+# A one-edge network: SUMO loads vTypes only beside a network, and this one loads at once.
+_TINY_NET = """<net version="1.20">
+    <location netOffset="0,0" convBoundary="0,0,100,0" origBoundary="0,0,100,0" projParameter="!"/>
+    <edge id="e" from="a" to="b" priority="-1">
+        <lane id="e_0" index="0" speed="13.89" length="100.00" shape="0.00,-1.60 100.00,-1.60"/>
+    </edge>
+    <junction id="a" type="dead_end" x="0" y="0" incLanes="" intLanes=""
+              shape="0,0 0,-3.2"/>
+    <junction id="b" type="dead_end" x="100" y="0" incLanes="e_0" intLanes=""
+              shape="100,-3.2 100,0"/>
+</net>
+"""
+
+
+@lru_cache(maxsize=32)
+def _sumo_refuses(additional_xml: str) -> str | None:
+    """SUMO's first error loading these vTypes (None: accepted), from the `sumo` program in
+    a subprocess (~0.2 s): libsumo holds one simulation per process, the run's."""
+    import sumo
+
+    binary = Path(sumo.SUMO_HOME) / "bin" / "sumo"
+    if not binary.is_file():
+        return None  # no SUMO program beside libsumo: SUMO itself refuses them at the start
+    with tempfile.TemporaryDirectory(prefix="cosim-vtypes-") as tmp:
+        net, additional = Path(tmp) / "tiny.net.xml", Path(tmp) / "vtypes.add.xml"
+        net.write_text(_TINY_NET)
+        additional.write_text(additional_xml)
+        done = subprocess.run(
+            [str(binary), "-n", str(net), "--additional-files", str(additional), "--end", "0",
+             "--no-step-log", "true", "--no-warnings", "true"],
+            capture_output=True, text=True, timeout=120,
+        )  # fmt: skip
+    if done.returncode == 0:
+        return None
+    errors = [
+        line.removeprefix("Error:").strip()
+        for line in (done.stderr + done.stdout).splitlines()
+        if line.startswith("Error:")
+    ]
+    useful = [e for e in errors if e and e != "Process Error"]
+    return (useful or errors or [f"exit code {done.returncode}"])[0]
 
 
 def _xml_value(value: object) -> str:
