@@ -265,3 +265,41 @@ def test_results_csv_has_no_nan_or_inf_tokens() -> None:
     assert [_cell(v) for v in (float("nan"), float("inf"), 0.1234567, 3, None)] == [
         "", "", "0.123457", "3", ""
     ]  # fmt: skip
+
+
+def _session(sid: int) -> list[str]:
+    """The live (not zombie) processes of session `sid`: pid and state, from /proc."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        try:
+            text = (entry / "stat").read_text()
+        except OSError:
+            continue
+        state, _, _, session = text[text.rindex(")") + 2 :].split()[:4]
+        if int(session) == sid and state != "Z":
+            found.append(f"{entry.name} {state} {text[: text.rindex(')') + 1]}")
+    return found
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not Path("/proc").is_dir(), reason="finds Ray's processes in /proc")
+def test_a_killed_ray_sweep_leaves_no_ray_process_behind(tmp_path) -> None:
+    """kill -9 of a Ray sweep: Ray's reaper kills its raylet, but its dashboard and runtime-env
+    agents used to live on for ~60 s; the sweep's watchdog kills them at once."""
+    pytest.importorskip("ray")
+    sweep = _sweep_file(tmp_path, TINY)
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "cosim.cli", "sweep", str(sweep), "--out", str(out),
+           "--backend", "ray", "--workers", "1", "--no-progress", "--set", "laps=0.5"]  # fmt: skip
+    proc = subprocess.Popen(cmd, start_new_session=True, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while not list(out.glob("runs/.*.partial-*")):  # a point runs in a Ray worker
+        assert proc.poll() is None and time.monotonic() < deadline, "no point started"
+        time.sleep(0.05)
+    assert len(_session(proc.pid)) > 3  # the sweep, Ray's GCS, raylet, agents, worker
+    proc.kill()
+    proc.wait()
+    deadline = time.monotonic() + 10
+    while _session(proc.pid) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not _session(proc.pid)
