@@ -43,6 +43,10 @@ class SimulationError(RuntimeError):
     """SUMO refused or failed; str() is SUMO's one-line reason."""
 
 
+# What libsumo raises when SUMO refuses a command, or dies (a closed connection is fatal).
+SUMO_ERRORS = (libsumo.TraCIException, libsumo.FatalTraCIError)
+
+
 def yaw_from_sumo_angle(angle_deg: float) -> float:
     """SUMO angle (deg, clockwise from north) -> yaw (rad, counter-clockwise from +x)."""
     return math.remainder(math.radians(90.0 - angle_deg), math.tau)
@@ -166,7 +170,7 @@ class Bridge:
         try:
             self._insert(host_pose)
             return self.step(host_pose)
-        except libsumo.TraCIException as error:
+        except SUMO_ERRORS as error:
             raise SimulationError(_reason(error)) from None
 
     def _route_from(self, edge: str) -> str:
@@ -230,7 +234,7 @@ class Bridge:
             if not self.road.closed:
                 self._reinsert_arrived()
             return self._snapshot(collisions)
-        except libsumo.TraCIException as error:
+        except SUMO_ERRORS as error:
             raise SimulationError(_reason(error)) from None
 
     def _reinsert_arrived(self) -> None:

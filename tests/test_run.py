@@ -85,3 +85,37 @@ def test_one_blas_thread_unless_the_user_chose() -> None:
     env["OPENBLAS_NUM_THREADS"] = "2"
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
     assert out.stdout.strip() == "2", out.stderr
+
+
+def _failing_step(after: int, error: type[Exception]):
+    """libsumo.simulationStep that works `after` times, then raises `error` (SUMO died)."""
+    import libsumo
+
+    real, calls = libsumo.simulationStep, [0]
+
+    def step(*args):
+        calls[0] += 1
+        if calls[0] > after:
+            raise error("connection to SUMO lost (injected)")
+        return real(*args)
+
+    return step
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("error", ["TraCIException", "FatalTraCIError"])
+def test_sumo_failing_mid_run_is_a_failed_run_with_its_reason(
+    tmp_path, monkeypatch, capsys, error
+) -> None:
+    import libsumo
+
+    from cosim.cli import main
+
+    monkeypatch.setattr(libsumo, "simulationStep", _failing_step(30, getattr(libsumo, error)))
+    (tmp_path / "exp.yaml").write_text("laps: 0.1\nagents: {count: 2}\noutput: {plot: false}\n")
+    assert main(["run", str(tmp_path / "exp.yaml"), "--out", str(tmp_path / "r")]) == 1
+    assert "connection to SUMO lost (injected)" in capsys.readouterr().err
+    metrics = json.loads((tmp_path / "r" / "metrics.json").read_text())
+    assert metrics["status"] == "failed" and metrics["end_reason"] == "error"
+    assert metrics["error"] == "connection to SUMO lost (injected)"
+    assert not list(tmp_path.glob(".r.*"))

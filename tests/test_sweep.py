@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import json
 import os
 import signal
 import subprocess
@@ -303,3 +304,44 @@ def test_a_killed_ray_sweep_leaves_no_ray_process_behind(tmp_path) -> None:
     while _session(proc.pid) and time.monotonic() < deadline:
         time.sleep(0.1)
     assert not _session(proc.pid)
+
+
+def faulty_point(data: dict, out_dir: str, cwd: str | None) -> dict:
+    """run_point, except that SUMO dies at the 30th step of two points: seed 1's process is
+    killed (SIGKILL), seed 2's libsumo raises."""
+    import libsumo
+
+    from cosim.sweeps.backends import run_point
+
+    real, calls = libsumo.simulationStep, [0]
+
+    def step(*args):
+        calls[0] += 1
+        if calls[0] > 30 and data["seed"] == 1:
+            os.kill(os.getpid(), signal.SIGKILL)
+        if calls[0] > 30 and data["seed"] == 2:
+            raise libsumo.FatalTraCIError("SUMO died (injected)")
+        return real(*args)
+
+    libsumo.simulationStep = step
+    try:
+        return run_point(data, out_dir, cwd)
+    finally:
+        libsumo.simulationStep = real  # the worker's next point runs normally
+
+
+@pytest.mark.slow
+def test_sumo_dying_mid_run_fails_that_point_and_the_sweep_goes_on(tmp_path) -> None:
+    sweep = load_sweep(_sweep_file(tmp_path, "base: base.yaml\ngrid: {seed: [0, 1, 2, 3]}\n",
+                                   BASE.replace(f"laps: {LAPS}", "laps: 0.3")))  # fmt: skip
+    jobs = [(p.name, p.data) for p in sweep.points]
+    runs = tmp_path / "runs"
+    runs.mkdir()
+    got = dict(local_results(jobs, runs, workers=2, target=faulty_point))
+    status = {name: (m["status"], m.get("error", "")) for name, m in got.items()}
+    assert status["seed=0"] == ("ok", "") and status["seed=3"] == ("ok", "")
+    assert status["seed=1"][0] == "failed" and "exit code -9" in status["seed=1"][1]
+    assert status["seed=2"] == ("failed", "SUMO died (injected)")
+    for name in status:
+        assert json.loads((runs / name / "metrics.json").read_text())["status"] == status[name][0]
+    assert not [p.name for p in runs.iterdir() if p.name.startswith(".")]

@@ -137,6 +137,7 @@ def _died(worker: _Worker, runs_dir: Path) -> tuple[str, dict[str, Any]]:
     why = f"the worker process died while running this point (exit code {code})"
     metrics = write_failed(runs_dir / name, data, why, salvage=partial)
     shutil.rmtree(partial, ignore_errors=True)
+    (runs_dir / f".{name}.lock").unlink(missing_ok=True)  # its run's (claim_output); unheld now
     return name, metrics
 
 
