@@ -204,3 +204,15 @@ def test_a_killed_run_leaves_nothing_behind_after_the_next_run(inputs) -> None:
     assert subprocess.run(cmd, capture_output=True).returncode == 0
     assert not [p.name for p in inputs.iterdir() if p.name.startswith(".K.")]
     assert (inputs / "K" / "metrics.json").is_file()
+
+
+def test_a_folder_with_cosim_plots_figures_is_still_the_commands() -> None:
+    """`cosim plot results.csv` (loss.csv, smae.json) writes its figures beside the data."""
+    from cosim.perception.training.evaluate import EVAL_OUTPUTS
+    from cosim.perception.training.train import TRAIN_OUTPUTS
+    from cosim.sweeps.runner import SWEEP_OUTPUTS
+
+    for kind, figure in ((SWEEP_OUTPUTS, "damage.png"), (TRAIN_OUTPUTS, "loss.svg"),
+                         (EVAL_OUTPUTS, "smae.png")):  # fmt: skip
+        assert kind.owns(figure) and not kind.owns("notes.txt")
+    assert all(EVAL_OUTPUTS.owns(name) for name in TRAIN_OUTPUTS.files)  # eval into a run

@@ -39,9 +39,11 @@ from cosim.experiment.recording import RUN_OUTPUTS
 from cosim.sensing.affordance import PAPER5_NAMES
 from cosim.sweeps.spec import Point, Sweep, value_text
 
-# What a sweep folder holds; `--out` resumes only such a folder (or an empty or new one).
+# What a sweep folder holds (and `cosim plot`'s figures of results.csv); `--out` resumes only
+# such a folder (or an empty or new one).
 SWEEP_OUTPUTS = OutputKind(
-    "a sweep", files=("runs", "results.csv", "sweep.yaml", "base.yaml", "sweep.log")
+    "a sweep",
+    files=("runs", "results.csv", "sweep.yaml", "base.yaml", "sweep.log", "*.png", "*.svg"),
 )
 METRIC_COLUMNS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("status", ("status",)),

@@ -106,10 +106,11 @@ def smae_markdown(
     return "\n".join(lines) + "\n"
 
 
-# What an evaluation writes; `--out` may also be a training run's folder (train.TRAIN_OUTPUTS).
+# What an evaluation writes (and `cosim plot`'s figures); `--out` may also be a training run's
+# folder (train.TRAIN_OUTPUTS).
 EVAL_OUTPUTS = OutputKind(
     "an evaluation",
-    files=("smae.json", "smae.md", "last.pt", "model.pt", "loss.csv", "val.csv", "loss.png"),
+    files=("smae.json", "smae.md", "last.pt", "model.pt", "loss.csv", "val.csv", "*.png", "*.svg"),
 )
 
 

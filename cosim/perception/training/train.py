@@ -102,9 +102,10 @@ def _check_resumable(
         raise ConfigError("cannot resume: the dataset's manifest differs from the checkpoint's")
 
 
-# Every file of a training run's folder: `--out` resumes only such a folder (or a new one).
+# Every file of a training run's folder (and `cosim plot`'s figures): `--out` resumes only such
+# a folder (or a new one).
 TRAIN_OUTPUTS = OutputKind(
-    "a training run", files=("last.pt", "model.pt", "loss.csv", "val.csv", "loss.png")
+    "a training run", files=("last.pt", "model.pt", "loss.csv", "val.csv", "*.png", "*.svg")
 )
 
 
