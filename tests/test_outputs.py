@@ -140,11 +140,17 @@ def test_sweep_refuses_before_anything_runs(inputs, capsys, make) -> None:
 
 
 def test_a_sweep_point_folder_of_someone_elses_stops_the_sweep(inputs, capsys) -> None:
-    point = inputs / "s" / "runs" / "seed=0"
+    runs = inputs / "s" / "runs"
+    point = runs / "seed=0"
     point.mkdir(parents=True)
     (point / "data.csv").write_text("mine")
+    (runs / ".seed=1.lock").write_text("")  # a killed point's: not the sweep's concern
+    (runs / ".seed=1.partial-123").mkdir()
     assert main(["sweep", str(inputs / "sweep.yaml"), "--out", str(inputs / "s")]) == 2
     assert "seed=0: holds files that are not a run's (data.csv)" in _error(capsys)
+    (point / "data.csv").rename(runs / "data.csv")
+    assert main(["sweep", str(inputs / "sweep.yaml"), "--out", str(inputs / "s")]) == 2
+    assert "runs: holds files that are not a sweep's (data.csv)" in _error(capsys)
 
 
 # ---------------------------------------------------------------- one command per folder

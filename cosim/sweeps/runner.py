@@ -32,7 +32,7 @@ from typing import Any
 
 import yaml
 
-from cosim.atomic import OutputKind, check_output, write_text
+from cosim.atomic import OutputError, OutputKind, check_output, write_text
 from cosim.config.io import ConfigError, first_difference, to_dict
 from cosim.experiment.config import config_from_dict
 from cosim.experiment.recording import RUN_OUTPUTS
@@ -135,13 +135,20 @@ def _locked(out_dir: Path) -> Iterator[None]:
         yield
 
 
+def _leftover(name: str) -> bool:
+    """A hidden entry a killed point leaves in runs/: atomic_output's folders, its lock."""
+    return name.startswith(".") and (
+        ".partial-" in name or ".old-" in name or name.endswith((".lock", ".tmp"))
+    )
+
+
 def _clean_stale(out_dir: Path) -> None:
     """Drop what killed runs left behind: atomic_output's hidden .partial-/.old- folders and
     half-written results.csv copies (safe: the lock says no other sweep works here)."""
     for entry in (out_dir / "runs").glob(".*"):
-        if ".partial-" in entry.name or ".old-" in entry.name:
+        if entry.is_dir() and _leftover(entry.name):
             shutil.rmtree(entry, ignore_errors=True)
-        elif entry.name.endswith(".lock"):  # a killed point's (claim_output)
+        elif _leftover(entry.name):  # a killed point's lock (claim_output) or temporary file
             entry.unlink(missing_ok=True)
     for entry in out_dir.glob(".*.tmp-*"):
         entry.unlink(missing_ok=True)
@@ -222,9 +229,14 @@ def run_sweep(
     out_dir = check_output(out_dir, SWEEP_OUTPUTS)
     runs = out_dir / "runs"
     if runs.is_dir():
-        for entry in runs.iterdir():  # a point's folder is a run's (or a killed run's leftover)
-            if entry.name.startswith(".") and ("partial-" in entry.name or ".old-" in entry.name):
+        for entry in sorted(runs.iterdir()):  # each a point's run folder, or a killed one's
+            if _leftover(entry.name):
                 continue
+            if not entry.is_dir():
+                raise OutputError(
+                    f"{runs}: holds files that are not a sweep's ({entry.name}); "
+                    "use an empty or a new folder"
+                )
             check_output(entry, RUN_OUTPUTS)
     runs.mkdir(parents=True, exist_ok=True)
     with _locked(out_dir):
