@@ -6,6 +6,7 @@ Bad input is one line on stderr and exit code 2, never a traceback; Ctrl-C is ex
 from __future__ import annotations
 
 import argparse
+import functools
 import sys
 from pathlib import Path
 
@@ -15,11 +16,21 @@ EXIT_INTERRUPTED = 130
 
 def _user_errors() -> tuple[type[BaseException], ...]:
     """Exceptions that mean 'the input is wrong' (each carries a one-line message)."""
+    from cosim.atomic import OutputError
     from cosim.config.io import ConfigError
     from cosim.road.net import RouteError
     from cosim.sim.traffic import TrafficError
 
-    errors: list[type[BaseException]] = [ConfigError, RouteError, TrafficError, FileNotFoundError]
+    errors: list[type[BaseException]] = [
+        ConfigError, RouteError, TrafficError, OutputError, FileNotFoundError
+    ]  # fmt: skip
+    # A module not loaded raised nothing: its errors are caught without importing it (torch).
+    for module, name in (
+        ("cosim.perception.checkpoint", "CheckpointError"),
+        ("cosim.perception.training.store", "DatasetError"),
+    ):
+        if module in sys.modules:
+            errors.append(getattr(sys.modules[module], name))
     return tuple(errors)
 
 
@@ -106,27 +117,31 @@ def cmd_config_show(args: argparse.Namespace) -> int:
     return 0
 
 
-def config_reference() -> str:
-    """docs/config.md: how configuration files work, then every key of the run, collection and
-    training configurations."""
+def reference_sections() -> list[tuple[type, str, str]]:
+    """The config classes of the reference page: (class, title, key prefix)."""
     from cosim.collect import CollectConfig, ScenarioConfig
-    from cosim.config.reference import reference_page
     from cosim.experiment.config import RunConfig
     from cosim.perception.training.config import TrainConfig
 
-    return reference_page(
-        [
-            (RunConfig, "Run configuration reference", ""),
-            (CollectConfig, "Collection configuration (`cosim collect`)", ""),
-            (ScenarioConfig, "One collection scenario (`scenarios.NAME`)", "scenarios.NAME."),
-            (
-                TrainConfig,
-                "Training configuration (`cosim train`; empty: the model's default recipe, "
-                "cosim/perception/training/config.py)",
-                "",
-            ),
-        ]
-    )
+    return [
+        (RunConfig, "Run configuration reference", ""),
+        (CollectConfig, "Collection configuration (`cosim collect`)", ""),
+        (ScenarioConfig, "One collection scenario (`scenarios.NAME`)", "scenarios.NAME."),
+        (
+            TrainConfig,
+            "Training configuration (`cosim train`; empty: the model's default recipe, "
+            "cosim/perception/training/config.py)",
+            "",
+        ),
+    ]
+
+
+def config_reference() -> str:
+    """docs/config.md: how configuration files work, then every key of the run, collection and
+    training configurations."""
+    from cosim.config.reference import reference_page
+
+    return reference_page(reference_sections())
 
 
 def cmd_config_reference(args: argparse.Namespace) -> int:
@@ -180,7 +195,6 @@ def cmd_plot(args: argparse.Namespace) -> int:
 
 def cmd_collect(args: argparse.Namespace) -> int:
     from cosim.collect import collect, load_collect_config
-
     from cosim.config.io import ConfigError
 
     cfg = load_collect_config(args.config, args.set or [])
@@ -208,14 +222,10 @@ def _train_config(path: str, overrides: list[str]):
 
 
 def cmd_train(args: argparse.Namespace) -> int:
-    from cosim.config.io import ConfigError
     from cosim.perception.training.train import train
 
     cfg, dataset = _train_config(args.config, args.set or [])
-    try:
-        print(train(cfg, args.data or dataset, args.out))
-    except ValueError as error:  # the data or a checkpoint is unusable: one line
-        raise ConfigError(str(error)) from None
+    print(train(cfg, args.data or dataset, args.out))
     return 0
 
 
@@ -334,8 +344,14 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+@functools.cache
+def _parser() -> argparse.ArgumentParser:
+    """One parser per process (building it costs ~14 ms, mostly gettext's lookups)."""
+    return build_parser()
+
+
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    args = _parser().parse_args(argv)
     try:
         return args.func(args)
     except KeyboardInterrupt:

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import json
 import math
+import shutil
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,10 +29,10 @@ from typing import Any
 import numpy as np
 from tqdm import tqdm
 
-from cosim.atomic import write_json
+from cosim.atomic import OutputKind, check_output, claim_output, write_json
 from cosim.camera.appearance import Appearance, random_appearance
 from cosim.camera.model import CameraConfig
-from cosim.config.io import ConfigError, load_config, param, to_dict
+from cosim.config.io import ConfigError, first_difference, load_config, param, to_dict
 from cosim.controller.perturb import PerturbParams
 from cosim.controller.registry import DriverKind
 from cosim.experiment.config import RunConfig, config_from_dict
@@ -48,6 +49,7 @@ from cosim.sim.state import Snapshot, VehicleState
 
 TRAINING_TRACKS = ("chicanes", "esses", "hairpins", "kidney", "oval", "right_angles", "sweepers")
 PROGRESS = "episodes.json"
+EPISODE_DIR = ".episode"  # the running episode's sumo.log, removed when the collection ends
 AGENT_VIEW_SUFFIX = "@agent"  # scenario tag of frames seen from an Agent's camera
 
 
@@ -57,19 +59,22 @@ class ScenarioConfig:
     duration_s: float = param(120.0, "s of simulated driving per episode", min=1)
     agents: int = param(0, "Agents on the road", min=0)
     behaviours: dict[str, float] = param({"normal": 1.0}, "Agent profile shares")
-    lead_gap_m: float | None = param(None, "m: a lead car starts this far ahead (follow)")
+    lead_gap_m: float | None = param(None, "m: a lead car starts this far ahead (follow)", min=1)
     wander_m: float = param(0.5, "m, amplitude of the Host's lateral zigzag", min=0)
     wander_period_s: float = param(
         8.0, "s, mean period of the zigzag (shorter: larger headings)", min=0.5
     )
-    lane_hop_period_s: float = param(0.0, "s; > 0: the Host hops to another lane this often")
+    lane_hop_period_s: float = param(0.0, "s; > 0: the Host hops to another lane this often", min=0)
     lane_change: bool = param(True, "the Host overtakes slower cars")
     headway_s: float = param(1.2, "s, the Host's time gap to the car ahead", min=0.1)
     max_speed_kmh: tuple[float, float] = param(
-        (50.0, 74.0), "km/h, each episode's Host speed cap is drawn from this range"
-    )
+        (50.0, 74.0), "km/h, each episode's Host speed cap is drawn from this range", min=1,
+        max=400,
+    )  # fmt: skip
     start_lanes: tuple[int, ...] = param(
-        (-1,), "host.start_lane of run k: entry k mod len (-1 = the middle lane, -2 = the leftmost)"
+        (-1,),
+        "host.start_lane of run k: entry k mod len (-1 = the middle lane, -2 = the leftmost)",
+        min=-2,
     )
     agent_views: int = param(
         0,
@@ -115,7 +120,7 @@ class CollectConfig:
     appearance_period_s: float = param(
         30.0, "s; with randomise, a fresh appearance this often within an episode", min=1
     )
-    seed: int = param(0, "seeds every episode (episode k uses seed + k)", min=0)
+    seed: int = param(0, "seeds every episode (episode k uses seed + k)", min=0, max=2**30)
     shard_size: int = param(2000, "frames per shard file (episodes also end a shard)", min=1)
 
 
@@ -316,6 +321,13 @@ def _finished(out: Path) -> dict[str, Any]:
     return json.loads(path.read_text()) if path.is_file() else {"episodes": [], "shards": 0}
 
 
+# Every entry of a collection's folder: `--out` resumes only such a folder (or a new one).
+COLLECT_OUTPUTS = OutputKind(
+    "a collection",
+    files=("frames_*.npy", "labels.csv", "manifest.json", PROGRESS, EPISODE_DIR),
+)
+
+
 def collect(
     cfg: CollectConfig, out: str | Path, *, progress: bool = True, part: tuple[int, int] = (1, 1)
 ) -> Path:
@@ -323,14 +335,51 @@ def collect(
 
     part (k, n): only episodes k, k + n, k + 2n, ... (counting from 1), each exactly as in the
     whole collection: n processes on parts 1..n into n folders make the collection, which
-    training reads as one."""
+    training reads as one. Bad input raises before anything is written: a network, route or
+    Agent count that does not work (prepare), an output folder of someone else's or not
+    writable (OutputError), a folder collected with another configuration or part
+    (ConfigError)."""
     out = Path(out)
     k, n = part
     if not 1 <= k <= n:
         raise ConfigError(f"--part: expected K/N with 1 <= K <= N, got {k}/{n}")
+    check_output(out, COLLECT_OUTPUTS)
     plan = episodes(cfg)[k - 1 :: n]
     for ep in plan:  # every network, route and Agent count checked before any frame
         prepare(ep.run)
+    _check_same_collection(out, cfg, part)
+    with claim_output(out, COLLECT_OUTPUTS):
+        _check_same_collection(out, cfg, part)  # one that finished meanwhile
+        _collect(cfg, out, plan, progress, part)
+        shutil.rmtree(out / EPISODE_DIR, ignore_errors=True)
+    return out
+
+
+def _check_same_collection(out: Path, cfg: CollectConfig, part: tuple[int, int]) -> None:
+    """A collection resumes only with the configuration and part it was started with
+    (episodes.json, or a complete dataset's manifest, records them)."""
+    now = json.loads(json.dumps(to_dict(cfg)))
+    for name, key in ((PROGRESS, "config"), ("manifest.json", "collect_config")):
+        try:
+            record = json.loads((out / name).read_text())
+            old = record.get(key)
+        except (OSError, ValueError, AttributeError):
+            continue
+        if list(record.get("part", part)) != list(part):
+            was = "/".join(map(str, record["part"]))
+            raise ConfigError(f"{out}: holds part {was} of its collection, not {part[0]}/{part[1]}")
+        found = first_difference(old, now) if old is not None else None
+        if found is not None:
+            key_path, was, new = found
+            raise ConfigError(
+                f"{out}: was collected with another configuration ({key_path}: {was!r} there, "
+                f"{new!r} now); use another --out, or delete that folder to collect it again"
+            )
+
+
+def _collect(
+    cfg: CollectConfig, out: Path, plan: list[Episode], progress: bool, part: tuple[int, int]
+) -> None:
     done = _finished(out) if out.is_dir() else {"episodes": [], "shards": 0}
     if out.is_dir():
         # Drop shards of an episode that did not finish: the writer keeps whole shards only.
@@ -355,6 +404,7 @@ def collect(
             "collect_config": to_dict(cfg),
             "episodes": [e.key for e in plan],
             "networks": networks(cfg),
+            "part": list(part),
         },
         resume=out.is_dir() and any(out.iterdir()),
     )
@@ -364,7 +414,7 @@ def collect(
     t0, frames = time.perf_counter(), 0
     for ep in todo:
         scene = prepare(ep.run)
-        tmp = out / ".episode"
+        tmp = out / EPISODE_DIR
         tmp.mkdir(exist_ok=True)
         recorder = FrameRecorder(writer, ep, cfg, scene.road, tmp)
         simulate(scene, recorder)
@@ -372,10 +422,14 @@ def collect(
         writer.flush()
         frames += recorder.frames
         shards = len(list(out.glob("frames_*.npy")))
-        done = {"episodes": [*done["episodes"], ep.key], "shards": shards}
+        done = {
+            "episodes": [*done["episodes"], ep.key],
+            "shards": shards,
+            "config": to_dict(cfg),
+            "part": list(part),
+        }
         write_json(out / PROGRESS, done)
         bar.update(1)
         bar.set_postfix(frames=writer.count, fps=f"{frames / (time.perf_counter() - t0):.0f}")
     bar.close()
     writer.close()
-    return out

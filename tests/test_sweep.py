@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import json
 import os
 import signal
 import subprocess
@@ -257,3 +258,90 @@ def test_ray_backend_gives_the_same_results(reference, tmp_path) -> None:
                  "--no-progress"])  # fmt: skip
     assert code == 0
     assert _deterministic(out / "results.csv") == _deterministic(reference / "results.csv")
+
+
+def test_results_csv_has_no_nan_or_inf_tokens() -> None:
+    from cosim.sweeps.runner import _cell
+
+    assert [_cell(v) for v in (float("nan"), float("inf"), 0.1234567, 3, None)] == [
+        "", "", "0.123457", "3", ""
+    ]  # fmt: skip
+
+
+def _session(sid: int) -> list[str]:
+    """The live (not zombie) processes of session `sid`: pid and state, from /proc."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        try:
+            text = (entry / "stat").read_text()
+        except OSError:
+            continue
+        state, _, _, session = text[text.rindex(")") + 2 :].split()[:4]
+        if int(session) == sid and state != "Z":
+            found.append(f"{entry.name} {state} {text[: text.rindex(')') + 1]}")
+    return found
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not Path("/proc").is_dir(), reason="finds Ray's processes in /proc")
+def test_a_killed_ray_sweep_leaves_no_ray_process_behind(tmp_path) -> None:
+    """kill -9 of a Ray sweep: Ray's reaper kills its raylet, but its dashboard and runtime-env
+    agents used to live on for ~60 s; the sweep's watchdog kills them at once."""
+    pytest.importorskip("ray")
+    sweep = _sweep_file(tmp_path, TINY)
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "cosim.cli", "sweep", str(sweep), "--out", str(out),
+           "--backend", "ray", "--workers", "1", "--no-progress", "--set", "laps=0.5"]  # fmt: skip
+    proc = subprocess.Popen(cmd, start_new_session=True, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while not list(out.glob("runs/.*.partial-*")):  # a point runs in a Ray worker
+        assert proc.poll() is None and time.monotonic() < deadline, "no point started"
+        time.sleep(0.05)
+    assert len(_session(proc.pid)) > 3  # the sweep, Ray's GCS, raylet, agents, worker
+    proc.kill()
+    proc.wait()
+    deadline = time.monotonic() + 10
+    while _session(proc.pid) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not _session(proc.pid)
+
+
+def faulty_point(data: dict, out_dir: str, cwd: str | None) -> dict:
+    """run_point, except that SUMO dies at the 30th step of two points: seed 1's process is
+    killed (SIGKILL), seed 2's libsumo raises."""
+    import libsumo
+
+    from cosim.sweeps.backends import run_point
+
+    real, calls = libsumo.simulationStep, [0]
+
+    def step(*args):
+        calls[0] += 1
+        if calls[0] > 30 and data["seed"] == 1:
+            os.kill(os.getpid(), signal.SIGKILL)
+        if calls[0] > 30 and data["seed"] == 2:
+            raise libsumo.FatalTraCIError("SUMO died (injected)")
+        return real(*args)
+
+    libsumo.simulationStep = step
+    try:
+        return run_point(data, out_dir, cwd)
+    finally:
+        libsumo.simulationStep = real  # the worker's next point runs normally
+
+
+@pytest.mark.slow
+def test_sumo_dying_mid_run_fails_that_point_and_the_sweep_goes_on(tmp_path) -> None:
+    sweep = load_sweep(_sweep_file(tmp_path, "base: base.yaml\ngrid: {seed: [0, 1, 2, 3]}\n",
+                                   BASE.replace(f"laps: {LAPS}", "laps: 0.3")))  # fmt: skip
+    jobs = [(p.name, p.data) for p in sweep.points]
+    runs = tmp_path / "runs"
+    runs.mkdir()
+    got = dict(local_results(jobs, runs, workers=2, target=faulty_point))
+    status = {name: (m["status"], m.get("error", "")) for name, m in got.items()}
+    assert status["seed=0"] == ("ok", "") and status["seed=3"] == ("ok", "")
+    assert status["seed=1"][0] == "failed" and "exit code -9" in status["seed=1"][1]
+    assert status["seed=2"] == ("failed", "SUMO died (injected)")
+    for name in status:
+        assert json.loads((runs / name / "metrics.json").read_text())["status"] == status[name][0]
+    assert not [p.name for p in runs.iterdir() if p.name.startswith(".")]

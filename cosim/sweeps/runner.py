@@ -22,6 +22,7 @@ import csv
 import fcntl
 import io
 import json
+import math
 import os
 import shutil
 import time
@@ -32,12 +33,19 @@ from typing import Any
 
 import yaml
 
-from cosim.atomic import write_text
-from cosim.config.io import ConfigError, to_dict
+from cosim.atomic import OutputError, OutputKind, check_output, write_text
+from cosim.config.io import ConfigError, first_difference, to_dict
 from cosim.experiment.config import config_from_dict
+from cosim.experiment.recording import RUN_OUTPUTS
 from cosim.sensing.affordance import PAPER5_NAMES
 from cosim.sweeps.spec import Point, Sweep, value_text
 
+# What a sweep folder holds (and `cosim plot`'s figures of results.csv); `--out` resumes only
+# such a folder (or an empty or new one).
+SWEEP_OUTPUTS = OutputKind(
+    "a sweep",
+    files=("runs", "results.csv", "sweep.yaml", "base.yaml", "sweep.log", "*.png", "*.svg"),
+)
 METRIC_COLUMNS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("status", ("status",)),
     ("collisions_total", ("collisions", "total")),
@@ -74,7 +82,7 @@ def _cell(value: Any) -> str:
     if value is None:
         return ""
     if isinstance(value, float):
-        return repr(round(value, 6))
+        return repr(round(value, 6)) if math.isfinite(value) else ""  # no nan/inf tokens
     if isinstance(value, (bool, int)):
         return value_text(value)
     return str(value)
@@ -128,12 +136,21 @@ def _locked(out_dir: Path) -> Iterator[None]:
         yield
 
 
+def _leftover(name: str) -> bool:
+    """A hidden entry a killed point leaves in runs/: atomic_output's folders, its lock."""
+    return name.startswith(".") and (
+        ".partial-" in name or ".old-" in name or name.endswith((".lock", ".tmp"))
+    )
+
+
 def _clean_stale(out_dir: Path) -> None:
     """Drop what killed runs left behind: atomic_output's hidden .partial-/.old- folders and
     half-written results.csv copies (safe: the lock says no other sweep works here)."""
     for entry in (out_dir / "runs").glob(".*"):
-        if ".partial-" in entry.name or ".old-" in entry.name:
+        if entry.is_dir() and _leftover(entry.name):
             shutil.rmtree(entry, ignore_errors=True)
+        elif _leftover(entry.name):  # a killed point's lock (claim_output) or temporary file
+            entry.unlink(missing_ok=True)
     for entry in out_dir.glob(".*.tmp-*"):
         entry.unlink(missing_ok=True)
 
@@ -152,7 +169,7 @@ def _check_same_config(folder: Path, point: Point) -> None:
     except (OSError, yaml.YAMLError):
         old = None
     new = to_dict(config_from_dict(point.data))
-    found = _first_difference(old, new) if isinstance(old, dict) else ("config.yaml", None, None)
+    found = first_difference(old, new) if isinstance(old, dict) else ("config.yaml", None, None)
     if found is None:
         return
     key, was, now = (found[0], *(_short(value_text(v)) for v in found[1:]))
@@ -164,18 +181,6 @@ def _check_same_config(folder: Path, point: Point) -> None:
 
 def _short(text: str) -> str:
     return text if len(text) <= 40 else text[:37] + "..."
-
-
-def _first_difference(old: Any, new: Any, prefix: str = "") -> tuple[str, Any, Any] | None:
-    """The first differing key path; a key on one side only (the code gained or lost a config
-    key since that run) does not count: its default is taken to be the old behaviour."""
-    if isinstance(old, dict) and isinstance(new, dict):
-        for key in sorted(set(old) & set(new), key=str):
-            found = _first_difference(old[key], new[key], f"{prefix}{key}.")
-            if found is not None:
-                return found
-        return None
-    return None if old == new else (prefix.rstrip("."), old, new)
 
 
 def _log(out_dir: Path, text: str) -> None:
@@ -223,8 +228,18 @@ def run_sweep(
         backends.check_ray()
     elif backend != "local":
         raise ConfigError(f"--backend: expected local or ray, got {backend!r}")
-    out_dir = Path(out_dir).resolve()
+    out_dir = check_output(out_dir, SWEEP_OUTPUTS)
     runs = out_dir / "runs"
+    if runs.is_dir():
+        for entry in sorted(runs.iterdir()):  # each a point's run folder, or a killed one's
+            if _leftover(entry.name):
+                continue
+            if not entry.is_dir():
+                raise OutputError(
+                    f"{runs}: holds files that are not a sweep's ({entry.name}); "
+                    "use an empty or a new folder"
+                )
+            check_output(entry, RUN_OUTPUTS)
     runs.mkdir(parents=True, exist_ok=True)
     with _locked(out_dir):
         _clean_stale(out_dir)

@@ -48,6 +48,10 @@ _RESERVED = {
 }
 
 
+class DatasetError(ValueError):
+    """A folder that is not a (complete, consistent) dataset; str() is one line naming it."""
+
+
 def shard_name(k: int) -> str:
     return f"frames_{k:05d}.npy"
 
@@ -59,7 +63,7 @@ def _read_rows(root: Path) -> list[list[str]]:
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     if not rows or tuple(rows[0]) != COLUMNS:
-        raise ValueError(f"{path}: header is not {','.join(COLUMNS)}")
+        raise DatasetError(f"{path}: header is not {','.join(COLUMNS)}")
     return rows[1:]
 
 
@@ -234,28 +238,28 @@ class DatasetWriter:
 
 
 def read_manifest(root: str | os.PathLike[str]) -> dict[str, Any]:
-    """The manifest of a complete dataset; a one-line ValueError if missing or inconsistent."""
+    """The manifest of a complete dataset; a one-line DatasetError if missing or inconsistent."""
     path = Path(root) / MANIFEST
     if not path.is_file():
-        raise ValueError(f"{path}: no manifest (not a dataset, or its collection did not finish)")
+        raise DatasetError(f"{path}: no manifest (not a dataset, or its collection did not finish)")
     try:
         manifest = json.loads(path.read_text())
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise ValueError(f"{path}: unreadable manifest ({type(e).__name__}: {e})") from None
+        raise DatasetError(f"{path}: unreadable manifest ({type(e).__name__}: {e})") from None
     need = ("format", "version", "height", "width", "channel_order", "count", "shards")
     if not isinstance(manifest, dict) or any(k not in manifest for k in need):
-        raise ValueError(f"{path}: manifest lacks one of {', '.join(need)}")
+        raise DatasetError(f"{path}: manifest lacks one of {', '.join(need)}")
     if manifest["format"] != DATASET_FORMAT or manifest["version"] != DATASET_VERSION:
-        raise ValueError(
+        raise DatasetError(
             f"{path}: format {manifest['format']!r} v{manifest['version']}, "
             f"expected {DATASET_FORMAT!r} v{DATASET_VERSION}"
         )
     try:
         total = sum(int(s["count"]) for s in manifest["shards"] if str(s["file"]))
     except (KeyError, TypeError, ValueError):
-        raise ValueError(f"{path}: shards must be a list of {{file, count}}") from None
+        raise DatasetError(f"{path}: shards must be a list of {{file, count}}") from None
     if total != manifest["count"]:
-        raise ValueError(f"{path}: shard counts do not add up to count {manifest['count']}")
+        raise DatasetError(f"{path}: shard counts do not add up to count {manifest['count']}")
     return manifest
 
 
@@ -265,7 +269,7 @@ def read_labels(root: str | os.PathLike[str]) -> dict[str, np.ndarray]:
     count = read_manifest(root)["count"]
     rows = _read_rows(root)
     if len(rows) != count:
-        raise ValueError(f"{root / LABELS}: {len(rows)} rows, manifest count is {count}")
+        raise DatasetError(f"{root / LABELS}: {len(rows)} rows, manifest count is {count}")
     out: dict[str, np.ndarray] = {}
     try:
         cols = list(zip(*rows, strict=True)) if rows else [()] * len(COLUMNS)
@@ -273,7 +277,7 @@ def read_labels(root: str | os.PathLike[str]) -> dict[str, np.ndarray]:
             kind = {"shard": np.int64, "index": np.int64, "track": str, "scenario": str}
             out[name] = np.array(col, dtype=kind.get(name, np.float64))
     except ValueError as e:  # a short row or a non-number
-        raise ValueError(f"{root / LABELS}: malformed table ({e})") from None
+        raise DatasetError(f"{root / LABELS}: malformed table ({e})") from None
     return out
 
 
@@ -299,7 +303,7 @@ def combined_manifest(roots: Roots) -> dict[str, Any]:
     for path, m in zip(paths[1:], manifests[1:]):
         for key in ("height", "width", "channel_order", "camera"):
             if m.get(key) != first.get(key):
-                raise ValueError(f"{path}: its {key} differs from that of {paths[0]}")
+                raise DatasetError(f"{path}: its {key} differs from that of {paths[0]}")
     networks = [n for m in manifests for n in m.get("networks", [])]
     return {
         **{k: first[k] for k in ("format", "version", "height", "width", "channel_order")},
@@ -320,7 +324,7 @@ def check_training_networks(roots: Roots) -> None:
         manifest = read_manifest(path)
         networks = manifest.get("networks")
         if not isinstance(networks, list) or not networks:
-            raise ValueError(
+            raise DatasetError(
                 f"{path}: the dataset does not record its networks and their roles "
                 "(collected before networks were recorded): collect it again"
             )
@@ -328,7 +332,7 @@ def check_training_networks(roots: Roots) -> None:
             if not isinstance(net, dict) or net.get("role") != "train":
                 name = net.get("name") if isinstance(net, dict) else net
                 role = net.get("role") if isinstance(net, dict) else None
-                raise ValueError(
+                raise DatasetError(
                     f"{path}: holds frames of network {name!r} (role {role!r}): only training "
                     "networks may enter training data"
                 )
