@@ -11,6 +11,22 @@ SUMO is started with the options the measured facts call for: collisions are det
 warned about (`warn`, never `teleport`), the minimum gap does not count as contact
 (mingap-factor 0), nobody teleports (time-to-teleport -1), and the sublane model is on so that
 lateral wandering (lcSigma) and lateral gaps to a Host that straddles a lane are modelled.
+
+The Host is placed by moveToXY, which SUMO applies in two parts: during the step it first moves
+the Host along its current lane by the route distance to the new position (what the collision
+check and the "implied speed" sanity check see), then puts it on the lane it mapped the
+position onto. Keeping that first part right is what keeps SUMO's Host where the Host is:
+- its route runs once ahead (never the repeated loop the Agents get): a position behind the
+  current one then has no route distance and the Host is not moved, where on a repeated route
+  SUMO measured it to the next lap (warnings of a lap-length jump);
+- lanes of one edge share a nominal length but not a geometric one, so where an edge mixes a
+  straight and a bend one place has lane positions up to 8.7 m apart on neighbouring lanes
+  (sumo_nets/test, e2): moving the Host across lanes by the difference of its positions on two
+  lanes is a jump of that much. Before such a step the bridge moves the Host onto the lane
+  SUMO will map it onto, at its previous place there (`_align_host_lane`);
+- a lane that ends without a connection (a lane drop, an acceleration lane) cannot carry the
+  Host past its end: SUMO stops it there ("emergency stop ... no connection to the next edge").
+  Near such an end the Host is moved onto the nearest lane that goes on.
 """
 
 from __future__ import annotations
@@ -23,6 +39,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import libsumo
+import numpy as np
 
 from cosim.road.road import Road
 from cosim.sim.damage import ContactTracker
@@ -37,6 +54,11 @@ HOST_ID = "host"
 # the shipped nets' 2.6-4.9 m chords (sumo_nets/README.md). Beyond the radius, keepRoute=2
 # places the car off the network, where the run ends anyway (it left the road).
 MOVE_MATCH_RADIUS_M = 5.0
+# m; the Host's front turns away sideways by less than this in one step (at 20 m/s, 8 deg more
+# heading than in the last step is 0.09 m): this much closer to its lane's side than its last
+# step's sideways move predicts, the lane it maps onto is checked.
+LANE_SWITCH_MARGIN_M = 0.3
+POSITION_EPS_M = 0.1  # SUMO's POSITION_EPS: a mapped lane position stays this short of the end
 
 
 class SimulationError(RuntimeError):
@@ -79,6 +101,34 @@ class HostSpec:
     width_m: float
     s_m: float  # start, centre along the road
     lane_index: int
+    max_decel_mps2: float = 9.81  # the hardest the Host's car can brake (tyre friction mu * g)
+
+
+@dataclass(frozen=True, eq=False)
+class _LaneShape:
+    """A SUMO lane's geometry, for mapping a point onto it as moveToXY does."""
+
+    start: np.ndarray  # (n, 2) segment starts
+    seg: np.ndarray  # (n, 2) segment vectors
+    seg_len2: np.ndarray  # (n,) squared segment lengths (> 0)
+    cum: np.ndarray  # (n,) geometric offset of each segment's start
+    factor: float  # geometric length / SUMO length: lane position = offset / factor
+    length_m: float
+    width_m: float
+    goes_on: bool  # the lane has a connection at its end
+
+    def locate(self, x: float, y: float) -> tuple[float, float, float]:
+        """(distance, SUMO lane position, lateral offset + left) of a point on this lane."""
+        rel = np.array((x, y)) - self.start
+        t = np.clip((rel * self.seg).sum(1) / self.seg_len2, 0.0, 1.0)
+        gap = rel - self.seg * t[:, None]
+        dist2 = (gap * gap).sum(1)
+        i = int(dist2.argmin())
+        dist = math.sqrt(float(dist2[i]))
+        offset = float(self.cum[i] + t[i] * math.sqrt(float(self.seg_len2[i])))
+        pos = min(max(offset / self.factor, 0.0), self.length_m - POSITION_EPS_M)
+        cross = float(self.seg[i, 0] * gap[i, 1] - self.seg[i, 1] * gap[i, 0])
+        return dist, pos, math.copysign(dist, cross)
 
 
 class Bridge:
@@ -117,6 +167,14 @@ class Bridge:
         self._host_pose: HostPose | None = None
         self._respawn: dict[str, AgentPlacement] = {}
         self._lanes: dict[str, tuple[str, int, object]] = {}
+        # The Host as SUMO has it after the last step: lane, lane position (front), lateral.
+        self._host_lane = ""
+        self._host_lane_pos = 0.0
+        self._host_lateral = 0.0
+        self._host_lateral_step = 0.0  # its change in the last step, on the same lane
+        self._host_front: tuple[float, float] | None = None  # the front bumper last pushed
+        self._host_route_edge = ""  # the first edge of the route the Host was last given
+        self._shapes: dict[str, _LaneShape] = {}
 
     # ------------------------------------------------------------------ lifecycle
     def __enter__(self) -> Bridge:
@@ -145,6 +203,10 @@ class Bridge:
                 "length": f"{self.host.length_m}",
                 "width": f"{self.host.width_m}",
                 "maxSpeed": "60",  # the Host's own dynamics bound its speed, not SUMO
+                # SUMO warns of "emergency braking" above this; the car model brakes up to its
+                # tyres' mu * g and a little more (10.5 m/s^2 measured at mu = 1): its real
+                # braking is not an emergency. Followers read `decel` (kept), not this.
+                "emergencyDecel": f"{1.5 * self.host.max_decel_mps2:.3f}",
                 "color": "1,1,1",
             }
         vtypes.write_text(vtypes_xml(self.profiles, host_attrs))
@@ -185,6 +247,18 @@ class Bridge:
         self._routes.add(route_id)
         return route_id
 
+    def _host_route(self, edge: str) -> str:
+        """A route id for the Host from `edge` on, each edge once: on a loop every edge but the
+        one before `edge` (a position mapped back onto it must have no route distance)."""
+        route_id = f"host_from_{edge}"
+        if route_id not in self._routes:
+            edges = list(self.road.edges)
+            k = edges.index(edge)
+            seq = (edges[k:] + edges[:k])[:-1] if self.road.closed else edges[k:]
+            libsumo.route.add(route_id, seq or [edge])
+            self._routes.add(route_id)
+        return route_id
+
     def _insert(self, host_pose: HostPose | None) -> None:
         self._routes: set[str] = set()
         for agent in self.agents:
@@ -193,9 +267,10 @@ class Bridge:
             length = self.host.length_m
             edge, pos = self.road.sumo_position(self.host.s_m + length / 2)
             libsumo.vehicle.add(
-                HOST_ID, self._route_from(edge), typeID="host", departPos=f"{pos:.3f}",
+                HOST_ID, self._host_route(edge), typeID="host", departPos=f"{pos:.3f}",
                 departLane=str(self.host.lane_index), departSpeed="0",
             )  # fmt: skip
+            self._host_route_edge = edge
             libsumo.vehicle.setSpeedMode(HOST_ID, 0)  # SUMO must not brake or cap the Host
             libsumo.vehicle.setLaneChangeMode(HOST_ID, 0)
             self._sizes[HOST_ID] = (self.host.length_m, self.host.width_m)
@@ -222,7 +297,9 @@ class Bridge:
                 )
                 vehicle.setSpeed(HOST_ID, host_pose.speed_mps)  # what followers react to
                 angle = sumo_angle_from_yaw(host_pose.yaw_rad)
+                self._align_host_lane(fx, fy, host_pose.speed_mps)
                 vehicle.moveToXY(HOST_ID, "", -1, fx, fy, angle, 2, MOVE_MATCH_RADIUS_M)
+                self._host_front = (fx, fy)
                 self._host_pose = host_pose
             libsumo.simulationStep()
             self._step += 1
@@ -232,6 +309,59 @@ class Bridge:
             return self._snapshot(collisions)
         except libsumo.TraCIException as error:
             raise SimulationError(_reason(error)) from None
+
+    def _shape(self, lane_id: str) -> _LaneShape:
+        shape = self._shapes.get(lane_id)
+        if shape is None:
+            lane = libsumo.lane
+            xy = np.array(lane.getShape(lane_id), dtype=float)[:, :2]
+            seg = np.diff(xy, axis=0)
+            seg_len2 = (seg * seg).sum(1)
+            keep = seg_len2 > 1e-12
+            start, seg, seg_len2 = xy[:-1][keep], seg[keep], seg_len2[keep]
+            seg_len = np.sqrt(seg_len2)
+            cum = np.concatenate([[0.0], np.cumsum(seg_len)[:-1]])
+            length = lane.getLength(lane_id)
+            shape = self._shapes[lane_id] = _LaneShape(
+                start, seg, seg_len2, cum, max(POSITION_EPS_M, float(seg_len.sum())) / length,
+                length, lane.getWidth(lane_id), bool(lane.getLinks(lane_id)),
+            )  # fmt: skip
+        return shape
+
+    def _align_host_lane(self, fx: float, fy: float, speed_mps: float) -> None:
+        """Before the step: if the Host's new front (fx, fy) lies nearer another lane of the
+        edge SUMO has it on (a junction's internal edge too: lanes that part or join there
+        differ in length), or its lane ends within reach without a connection, move it onto
+        that lane (the nearest that goes on, near such an end) at its present place there. The
+        step then moves it along one lane, by what it really drove."""
+        lane_id, previous = self._host_lane, self._host_front
+        if not lane_id or previous is None:
+            return  # not on a lane yet, or off the network
+        here = self._shape(lane_id)
+        # where the front will be across its lane, from how it moved in the last step (a lane
+        # of a junction can run at an angle to the road: 0.4 m a step measured)
+        across = abs(self._host_lateral) + abs(self._host_lateral_step)
+        near_side = across > 0.5 * here.width_m - LANE_SWITCH_MARGIN_M
+        reach = self._host_lane_pos + 2.0 * speed_mps * self.step_s + self.host.length_m
+        near_dead_end = not here.goes_on and reach > here.length_m
+        if not (near_side or near_dead_end):
+            return
+        edge, _, index = lane_id.rpartition("_")
+        lanes = [f"{edge}_{k}" for k in range(libsumo.edge.getLaneNumber(edge))]
+        if near_dead_end:
+            lanes = [ln for ln in lanes if self._shape(ln).goes_on] or lanes
+        else:  # it can only have come nearer a neighbour
+            k = int(index)
+            lanes = lanes[max(k - 1, 0) : k + 2]
+        target = min(lanes, key=lambda ln: self._shape(ln).locate(fx, fy)[0])
+        if target == lane_id:
+            return
+        _, pos, lateral = self._shape(target).locate(*previous)
+        try:
+            libsumo.vehicle.moveTo(HOST_ID, target, pos)
+        except libsumo.TraCIException:
+            return  # a junction lane whose way on is not on the Host's route: SUMO maps it
+        libsumo.vehicle.setLateralLanePosition(HOST_ID, lateral)
 
     def _reinsert_arrived(self) -> None:
         """On an open route, Agents that reached its end start again upstream."""
@@ -263,6 +393,15 @@ class Bridge:
             lane_id = vehicle.getLaneID(vid)
             edge, lane_index, ref = self._lane_info(lane_id)
             if vid == HOST_ID and self._host_pose is not None:
+                lateral = vehicle.getLateralLanePosition(vid)
+                same = lane_id == self._host_lane
+                self._host_lateral_step = lateral - self._host_lateral if same else 0.0
+                self._host_lane, self._host_lateral = lane_id, lateral
+                self._host_lane_pos = vehicle.getLanePosition(vid)
+                if lane_index >= 0 and edge != self._host_route_edge and edge in road.edges:
+                    # onto the next edge: the route again runs once ahead from here
+                    vehicle.setRouteID(vid, self._host_route(edge))
+                    self._host_route_edge = edge
                 pose = self._host_pose
                 x, y, yaw, speed = pose.x_m, pose.y_m, pose.yaw_rad, pose.speed_mps
                 s, d = road.project_one(x, y, self._host_s)

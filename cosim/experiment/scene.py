@@ -20,7 +20,7 @@ from cosim.road.net import RouteError, resolve_network
 from cosim.road.road import Road
 from cosim.sim import vehicle
 from cosim.sim.traffic import AgentPlacement, assign_profiles, load_profiles, place_agents
-from cosim.units import KMH_PER_MPS
+from cosim.units import G_MPS2, KMH_PER_MPS
 
 MIN_MEAN_SPEED_MPS = 3.0  # a run longer than laps at this speed has stalled: stop it
 
@@ -54,7 +54,7 @@ def prepare(cfg: RunConfig) -> Scene:
     if not 0 <= lane < lanes:
         raise ConfigError(f"host.start_lane: {lane} is not a lane here (0..{lanes - 1})")
     car = cfg.host.car
-    host = HostSpec(car.length_m, car.width_m, start_s, lane)
+    host = HostSpec(car.length_m, car.width_m, start_s, lane, max_decel_mps2=car.mu * G_MPS2)
     lead = []
     if cfg.agents.lead_gap_m is not None and names:
         # A lead car in the Host's lane (data collection's "follow a slow car" scenario).
