@@ -278,7 +278,8 @@ class Bridge:
     def _add_agent(self, agent: AgentPlacement) -> None:
         length, width = vehicle_size(self.profiles[agent.profile])
         edge, pos = self.road.sumo_position(agent.s_m + length / 2)
-        lanes = len(self.road.lanes_at(agent.s_m)[0])
+        # the lanes of the edge its front departs on (the Road's at its centre may be more)
+        lanes = libsumo.edge.getLaneNumber(edge)
         libsumo.vehicle.add(
             agent.id, self._route_from(edge), typeID=agent.profile, departPos=f"{pos:.3f}",
             departLane=str(min(agent.lane_index, lanes - 1)), departSpeed="desired",
