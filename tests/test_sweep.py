@@ -37,7 +37,7 @@ NAMES = [
 ]
 COLUMNS = [
     "agents.count", "seed", "status", "collisions_total", "collisions_host", "damage_host",
-    "damage_agents", "laps", "mean_speed_kmh", "wall_time_s",
+    "damage_agents", "laps", "mean_speed_kmh", "wall_time_s", "sumo_warnings_host",
     "dmae_angle", "dmae_to_middle", "dmae_d1", "dmae_d2", "dmae_d3", "point", "error",
 ]  # fmt: skip
 

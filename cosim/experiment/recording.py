@@ -18,6 +18,7 @@ from cosim.atomic import write_json
 from cosim.config.io import to_dict
 from cosim.sensing.affordance import GroundTruth
 from cosim.sim.state import HostCommand, Snapshot
+from cosim.sim.sumolog import count_warnings
 from cosim.units import KMH_PER_MPS
 
 COLLISION_COLUMNS = ("t_s", "a", "b", "kind", "rel_speed_mps", "source", "damage")
@@ -141,6 +142,9 @@ class Recorder:
             },
             "damage": {"host": damage_host, "agents": damage_agents},
             "lane_changes": count_lane_changes(self.road, rows, cfg.step_s),
+            # SUMO's own warnings (sumo.log) by kind; "host": those saying SUMO's Host is not
+            # where the Host is (cosim.sim.sumolog)
+            "sumo_warnings": count_warnings(self.folder / "sumo.log"),
             "perception": cfg.perception.kind,
             "dmae": summary.get("dmae", {}),
             "max_speed_cap_kmh": cfg.host.max_speed_kmh,

@@ -46,6 +46,7 @@ METRIC_COLUMNS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("laps", ("laps",)),
     ("mean_speed_kmh", ("mean_speed_kmh",)),
     ("wall_time_s", ("wall_time_s",)),
+    ("sumo_warnings_host", ("sumo_warnings", "host")),  # SUMO's Host not where the Host is
 )
 
 
