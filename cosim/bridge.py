@@ -59,6 +59,10 @@ MOVE_MATCH_RADIUS_M = 5.0
 # step's sideways move predicts, the lane it maps onto is checked.
 LANE_SWITCH_MARGIN_M = 0.3
 POSITION_EPS_M = 0.1  # SUMO's POSITION_EPS: a mapped lane position stays this short of the end
+# m of lane around the Host's lane position searched for its place on a neighbouring lane: the
+# positions of one place differ by at most 8.7 m between neighbours on the shipped nets, and
+# the Host moves 1.3 m a step at most (40 m/s)
+LOCATE_WINDOW_M = 30.0
 
 
 class SimulationError(RuntimeError):
@@ -117,17 +121,24 @@ class _LaneShape:
     width_m: float
     goes_on: bool  # the lane has a connection at its end
 
-    def locate(self, x: float, y: float) -> tuple[float, float, float]:
-        """(distance, SUMO lane position, lateral offset + left) of a point on this lane."""
-        rel = np.array((x, y)) - self.start
-        t = np.clip((rel * self.seg).sum(1) / self.seg_len2, 0.0, 1.0)
-        gap = rel - self.seg * t[:, None]
+    def locate(self, x: float, y: float, near_pos_m: float) -> tuple[float, float, float]:
+        """(distance, SUMO lane position, lateral offset + left) of a point on this lane, within
+        LOCATE_WINDOW_M of lane position near_pos_m (the nearest point of the whole lane, as
+        SUMO maps it, for a point beside the lane there)."""
+        offset = near_pos_m * self.factor
+        a, b = np.searchsorted(self.cum, (offset - LOCATE_WINDOW_M, offset + LOCATE_WINDOW_M))
+        a = max(int(a) - 1, 0)
+        b = max(int(b), a + 1)
+        start, seg, seg_len2 = self.start[a:b], self.seg[a:b], self.seg_len2[a:b]
+        rel = np.array((x, y)) - start
+        t = np.clip((rel * seg).sum(1) / seg_len2, 0.0, 1.0)
+        gap = rel - seg * t[:, None]
         dist2 = (gap * gap).sum(1)
         i = int(dist2.argmin())
         dist = math.sqrt(float(dist2[i]))
-        offset = float(self.cum[i] + t[i] * math.sqrt(float(self.seg_len2[i])))
+        offset = float(self.cum[a + i] + t[i] * math.sqrt(float(seg_len2[i])))
         pos = min(max(offset / self.factor, 0.0), self.length_m - POSITION_EPS_M)
-        cross = float(self.seg[i, 0] * gap[i, 1] - self.seg[i, 1] * gap[i, 0])
+        cross = float(seg[i, 0] * gap[i, 1] - seg[i, 1] * gap[i, 0])
         return dist, pos, math.copysign(dist, cross)
 
 
@@ -175,6 +186,7 @@ class Bridge:
         self._host_front: tuple[float, float] | None = None  # the front bumper last pushed
         self._host_route_edge = ""  # the first edge of the route the Host was last given
         self._shapes: dict[str, _LaneShape] = {}
+        self._host_here: _LaneShape | None = None  # the shape of _host_lane
 
     # ------------------------------------------------------------------ lifecycle
     def __enter__(self) -> Bridge:
@@ -335,10 +347,9 @@ class Bridge:
         differ in length), or its lane ends within reach without a connection, move it onto
         that lane (the nearest that goes on, near such an end) at its present place there. The
         step then moves it along one lane, by what it really drove."""
-        lane_id, previous = self._host_lane, self._host_front
-        if not lane_id or previous is None:
+        here, previous = self._host_here, self._host_front
+        if here is None or previous is None:
             return  # not on a lane yet, or off the network
-        here = self._shape(lane_id)
         # where the front will be across its lane, from how it moved in the last step (a lane
         # of a junction can run at an angle to the road: 0.4 m a step measured)
         across = abs(self._host_lateral) + abs(self._host_lateral_step)
@@ -347,17 +358,21 @@ class Bridge:
         near_dead_end = not here.goes_on and reach > here.length_m
         if not (near_side or near_dead_end):
             return
+        lane_id = self._host_lane
         edge, _, index = lane_id.rpartition("_")
         lanes = [f"{edge}_{k}" for k in range(libsumo.edge.getLaneNumber(edge))]
         if near_dead_end:
             lanes = [ln for ln in lanes if self._shape(ln).goes_on] or lanes
-        else:  # it can only have come nearer a neighbour
+        else:  # it can only have come nearer the neighbour on the side it is at
             k = int(index)
-            lanes = lanes[max(k - 1, 0) : k + 2]
-        target = min(lanes, key=lambda ln: self._shape(ln).locate(fx, fy)[0])
+            heading = self._host_lateral + self._host_lateral_step
+            side = k + (1 if heading > 0 else -1)  # lateral + left: the higher index
+            lanes = [lane_id] + ([lanes[side]] if 0 <= side < len(lanes) else [])
+        near = self._host_lane_pos
+        target = min(lanes, key=lambda ln: self._shape(ln).locate(fx, fy, near)[0])
         if target == lane_id:
             return
-        _, pos, lateral = self._shape(target).locate(*previous)
+        _, pos, lateral = self._shape(target).locate(*previous, near)
         try:
             libsumo.vehicle.moveTo(HOST_ID, target, pos)
         except libsumo.TraCIException:
@@ -397,6 +412,8 @@ class Bridge:
                 lateral = vehicle.getLateralLanePosition(vid)
                 same = lane_id == self._host_lane
                 self._host_lateral_step = lateral - self._host_lateral if same else 0.0
+                if not same:
+                    self._host_here = self._shape(lane_id) if lane_id else None
                 self._host_lane, self._host_lateral = lane_id, lateral
                 self._host_lane_pos = vehicle.getLanePosition(vid)
                 if lane_index >= 0 and edge != self._host_route_edge and edge in road.edges:
