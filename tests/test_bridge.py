@@ -110,3 +110,23 @@ def test_agents_road_coordinates_follow_the_lanes_where_lanes_are_added_and_drop
     assert converted > 10_000
     assert errors[int(0.95 * len(errors))] < 0.2 and errors[int(0.99 * len(errors))] < 0.3
     assert errors[-1] < 0.5  # next to a node too: each lane is read on its own edge
+
+
+@pytest.mark.slow
+def test_agents_s_is_where_they_are_on_edges_with_a_straight_and_a_bend() -> None:
+    """SUMO counts a lane's positions along its own shape: on the test track's edge e2 (a
+    straight, then a bend) one scale per lane put the outer lanes' Agents up to 8.7 m off
+    along the road; through each lane's knots their s is the projection of their centre."""
+    from cosim.experiment.config import config_from_dict
+    from cosim.experiment.scene import open_bridge, prepare
+
+    scene = prepare(config_from_dict({"network": "test", "agents": {"count": 30}, "seed": 1}))
+    road, worst = scene.road, 0.0
+    with open_bridge(scene, host=None) as bridge:
+        bridge.start(None)
+        for _ in range(900):
+            for a in bridge.step(None).agents:
+                if not math.isnan(a.s_m):
+                    s, _ = road.project_one(a.x_m, a.y_m, a.s_m)
+                    worst = max(worst, abs(road.ds_between(s, a.s_m)))
+    assert worst < 0.3

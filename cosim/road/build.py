@@ -233,9 +233,10 @@ def _with_lane_refs(
             centre = float(road.lane_offsets_m[i, lane.getIndex()])
             drift = np.abs(road.lane_offsets_m[along, lane.getIndex()] - centre)
             moves = not bool(np.all(drift <= LANE_CENTRE_TOLERANCE_M))  # NaN: it moves
+            scale = own_len[k] / lane.getLength()
             lanes[lane.getID()] = LaneRef(
                 s0,
-                own_len[k] / lane.getLength(),
+                scale,
                 centre,
                 lane.getIndex(),
                 lane.getLength(),
@@ -244,6 +245,7 @@ def _with_lane_refs(
                 loop_m,
                 first,
                 last,
+                *_lane_knots(road, lane, s0, scale),
             )
         if k + 1 < len(route):
             gap = edge_s0[k + 1] - (s0 + own_len[k])
@@ -268,6 +270,22 @@ def _with_lane_refs(
                         s0 + own_len[k], max(gap, 0.0) / via_len, offset, loop_m=loop_m
                     )
     return dataclasses.replace(road, edges=route, edge_s0_m=edge_s0, lanes=lanes)
+
+
+def _lane_knots(road: Road, lane, s0: float, scale: float) -> tuple[tuple[float, ...], ...]:
+    """(lane positions, s, slopes) at the vertices of a route lane's shape: SUMO's position
+    runs along the lane's own shape scaled to its length (the lengthGeometryFactor); s is the
+    vertex projected onto the Road, near the one-scale guess s0 + position * scale."""
+    shape = np.asarray(lane.getShape(), dtype=float)
+    geo = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(shape, axis=0).T))])
+    if len(shape) < 2 or geo[-1] <= 0.0:
+        return (), (), ()
+    pos = geo * (lane.getLength() / geo[-1])
+    guess = s0 + pos * scale
+    s, _ = road.project(shape[:, 0], shape[:, 1], s_hint=road.wrap(guess), window_m=30.0)
+    s = np.maximum.accumulate(guess + road.ds_between(road.wrap(guess), s))  # unwrapped
+    slopes = np.diff(s) / np.maximum(np.diff(pos), 1e-9)
+    return tuple(pos.tolist()), tuple(s.tolist()), tuple(slopes.tolist())
 
 
 def road_from_centreline(

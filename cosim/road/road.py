@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import functools
 import math
+from bisect import bisect_right
 from dataclasses import dataclass
 
 import numpy as np
@@ -31,8 +32,9 @@ CURVATURE_WINDOW_M = 25.0  # m, curvature is averaged over this length
 
 @dataclass(frozen=True, eq=False)
 class LaneRef:
-    """Where a SUMO lane lies on the Road: s = s0_m + lane_pos * scale; d = the lane centre's
-    offset + lateral, the centre being offset_m, or `centres` at s where it moves."""
+    """Where a SUMO lane lies on the Road: s from the lane position through the lane's knots
+    (else s0_m + lane_pos * scale); d = the lane centre's offset + lateral, the centre being
+    offset_m, or `centres` at s where it moves."""
 
     s0_m: float
     scale: float
@@ -50,6 +52,13 @@ class LaneRef:
     # (next to a node the sample below s may be the other edge's, a lane's width away).
     first_i: int = 0
     last_i: int = 0
+    # (lane position, s) at the vertices of the lane's shape, and the slopes between them: SUMO
+    # counts a lane's positions along its own shape, scaled to the lane's length, and where the
+    # lanes of one edge differ in length in a bend only (an edge with a straight and a bend)
+    # no one scale maps them onto s (8.7 m off on the test track's edge e2).
+    pos_knots: tuple[float, ...] = ()
+    s_knots: tuple[float, ...] = ()
+    slopes: tuple[float, ...] = ()
 
     @property
     def moves(self) -> bool:
@@ -58,7 +67,11 @@ class LaneRef:
     def to_sd(self, lane_pos_m: float, lateral_m: float) -> tuple[float, float]:
         """(s, d) of a position on this lane: lane_pos_m along it, lateral_m from its centre
         (+ left). The one SUMO -> road conversion (Road.sumo_to_sd looks the lane up)."""
-        s = self.s0_m + lane_pos_m * self.scale
+        if self.pos_knots:
+            j = min(max(bisect_right(self.pos_knots, lane_pos_m) - 1, 0), len(self.slopes) - 1)
+            s = self.s_knots[j] + (lane_pos_m - self.pos_knots[j]) * self.slopes[j]
+        else:
+            s = self.s0_m + lane_pos_m * self.scale
         if self.loop_m:
             s %= self.loop_m
         if self.centres is not None:  # the centre where the car is, not at mid-edge
