@@ -99,6 +99,7 @@ def _coerce(tp: Any, value: Any, path: str) -> Any:
     """Check `value` against the annotation `tp`; return it converted (lists -> tuples)."""
     origin = get_origin(tp)
     if tp is Any:
+        _check_finite(value, path)
         return value
     if isinstance(value, float) and not math.isfinite(value):
         raise ConfigError(f"{path}: expected a finite number, got {value}")
@@ -158,6 +159,18 @@ def _coerce(tp: Any, value: Any, path: str) -> Any:
     else:
         raise TypeError(f"{path}: unsupported annotation {tp!r}")
     raise ConfigError(f"{path}: expected {type_name(tp)}, got {_describe(value)}")
+
+
+def _check_finite(value: Any, path: str) -> None:
+    """Every number inside a free-form value (a plugin's params) is finite, as everywhere."""
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ConfigError(f"{path}: expected a finite number, got {value}")
+    if isinstance(value, Mapping):
+        for k, v in value.items():
+            _check_finite(v, f"{path}.{k}")
+    elif isinstance(value, (list, tuple)):
+        for i, v in enumerate(value):
+            _check_finite(v, f"{path}[{i}]")
 
 
 def _check_range(field: dataclasses.Field, value: Any, path: str) -> None:

@@ -1,20 +1,28 @@
 """The Host's drivers by name: how to build each and which indicators its perception must give.
 
 `controller.kind` in a run's configuration is a key of DRIVERS, and `controller.<kind>` holds
-that driver's parameters (the `params` dataclass), so a driver's name, parameters and needs are
-stated here once.
+that driver's parameters (the `params` dataclass), so a built-in driver's name, parameters and
+needs are stated here once. A kind of the form `package.module:ClassName` is a driver of the
+user's own (docs/plugins.md): `driver_entry` loads it into the same kind of entry, its
+keyword parameters coming from `controller.params`.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import functools
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any, Literal
 
+from cosim.config.plugins import check_keywords, is_import_path, load_class
 from cosim.controller.a1a8 import A1A8, A1A8Params
 from cosim.controller.autopilot import Autopilot, AutopilotParams
 from cosim.controller.base import Driver
 from cosim.controller.deepdriving import DeepDriving, DeepDrivingParams
+
+Reads = Literal["paper5", "deepdriving14", "truth"]
+READS: tuple[str, ...] = ("paper5", "deepdriving14", "truth")
+DRIVER_METHODS = ("initial_state", "decide")  # the Driver protocol (cosim.controller.base)
 
 
 @dataclass(frozen=True)
@@ -23,7 +31,7 @@ class DriverEntry:
     params: type  # the dataclass of its parameters: the config section controller.<kind>
     # The indicator set its perception must estimate: "paper5" (Indicators), "deepdriving14"
     # (DeepDrivingIndicators), or "truth" (it reads the true scene, any perception will do).
-    reads: Literal["paper5", "deepdriving14", "truth"]
+    reads: Reads
     summary: str
 
 
@@ -41,9 +49,51 @@ DRIVERS: dict[str, DriverEntry] = {
         "Chen et al.'s controller on the fourteen indicators, no sensor",
     ),
 }  # fmt: skip
-DriverKind = Literal[tuple(DRIVERS)]  # the names, for the config's type check and reference
+DriverKind = Literal[tuple(DRIVERS)]  # the built-in names (a collection's driver is one of them)
+
+
+def driver_entry(kind: str) -> DriverEntry:
+    """The entry of a built-in name or of a `package.module:ClassName`; ValueError (one line)
+    for an unknown name, a class that cannot be loaded or does not implement the protocol."""
+    entry = DRIVERS.get(kind)
+    if entry is not None:
+        return entry
+    if not is_import_path(kind):
+        names = ", ".join(repr(k) for k in DRIVERS)
+        raise ValueError(f"expected one of {names} or package.module:ClassName, got {kind!r}")
+    return _plugin(kind)
+
+
+@functools.cache
+def _plugin(path: str) -> DriverEntry:
+    cls = load_class(path, "Driver", DRIVER_METHODS)
+    reads = getattr(cls, "reads", "paper5")
+    if reads not in READS:
+        raise ValueError(f"{path}: reads = {reads!r}: expected one of {', '.join(READS)}")
+
+    def build(params: Mapping[str, Any], seed: int) -> Driver:
+        accepts = check_keywords(cls, params, ("seed",))
+        return cls(**params, **({"seed": seed} if accepts["seed"] else {}))
+
+    doc = (cls.__doc__ or "").strip().splitlines()
+    return DriverEntry(build, dict, reads, doc[0] if doc else path)
+
+
+def check_driver_params(kind: str, params: Mapping[str, Any]) -> None:
+    """ValueError (one line) unless `params` are keywords the driver `kind` takes: a plugin's
+    constructor keywords; a built-in driver takes none (its section controller.<kind> has
+    its parameters)."""
+    if kind in DRIVERS:
+        if params:
+            raise ValueError(
+                f"only for a driver given as package.module:ClassName; {kind}'s parameters "
+                f"are the section controller.{kind}"
+            )
+        return
+    driver_entry(kind)
+    check_keywords(load_class(kind, "Driver", DRIVER_METHODS), params, ("seed",))
 
 
 def make_driver(kind: str, params: Any, seed: int) -> Driver:
-    """The driver `kind` with its parameters (KeyError for an unknown kind: the config checks)."""
-    return DRIVERS[kind].build(params, seed)
+    """The driver `kind` with its parameters (a built-in's dataclass, a plugin's keywords)."""
+    return driver_entry(kind).build(params, seed)

@@ -9,14 +9,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 from cosim.config.io import build, load_yaml, param, with_overrides
 from cosim.controller.a1a8 import A1A8Params
 from cosim.controller.autopilot import AutopilotParams
 from cosim.controller.deepdriving import DeepDrivingParams
 from cosim.controller.perturb import PerturbParams
-from cosim.controller.registry import DriverKind
+from cosim.controller.registry import DRIVERS, check_driver_params, driver_entry
+from cosim.perception.registry import check_estimator_params, check_gives, estimator_entry
 from cosim.sensing.affordance import IndicatorNoise
 from cosim.sensing.opponents import OPPONENTS_RANGE_M, SensorNoise
 from cosim.sim.vehicle import CarParams
@@ -64,8 +65,14 @@ class HostConfig:
 
 @dataclass(frozen=True)
 class ControllerConfig:
-    kind: DriverKind = param(
-        "a1a8", "who drives the Host: the paper's A1-A8, DeepDriving, or the ground-truth autopilot"
+    kind: str = param(
+        "a1a8",
+        "who drives the Host: a1a8 (the paper's A1-A8), deepdriving (Chen et al.), autopilot "
+        "(the ground-truth driver), or a class of your own as package.module:ClassName "
+        "(docs/plugins.md)",
+    )
+    params: dict[str, Any] = param(
+        {}, "keyword arguments of a driver given as package.module:ClassName"
     )
     autopilot: AutopilotParams = param(AutopilotParams(), "the ground-truth driver")
     a1a8: A1A8Params = param(A1A8Params(), "the paper's controller (cosim.controller.a1a8)")
@@ -76,16 +83,38 @@ class ControllerConfig:
         PerturbParams(), "steering pulses added to the driver's command (on-policy collection)"
     )
 
+    def __post_init__(self) -> None:
+        # A plugin's module is imported here: a missing one is an error before anything runs.
+        try:
+            driver_entry(self.kind)
+        except ValueError as error:
+            raise ValueError(f"kind: {error}") from None
+        try:
+            check_driver_params(self.kind, self.params)
+        except ValueError as error:
+            raise ValueError(f"params: {error}") from None
+
     @property
-    def params(self) -> object:
-        """The parameters of the chosen driver (the section named by `kind`)."""
-        return getattr(self, self.kind)
+    def driver_params(self) -> object:
+        """The parameters of the chosen driver: the section named by a built-in `kind`, or
+        `params` for a plugin's."""
+        return getattr(self, self.kind) if self.kind in DRIVERS else self.params
+
+    @property
+    def reads(self) -> str:
+        """The indicator set the chosen driver reads (cosim.controller.registry)."""
+        return driver_entry(self.kind).reads
 
 
 @dataclass(frozen=True)
 class PerceptionConfig:
-    kind: Literal["oracle", "cnn"] = param(
-        "oracle", "where the Host's indicators come from: ground truth, or a trained CNN"
+    kind: str = param(
+        "oracle",
+        "where the Host's indicators come from: oracle (ground truth), cnn (a trained CNN), or "
+        "an estimator of your own as package.module:ClassName (docs/plugins.md)",
+    )
+    params: dict[str, Any] = param(
+        {}, "keyword arguments of an estimator given as package.module:ClassName"
     )
     noise: IndicatorNoise = param(
         IndicatorNoise(), "Gaussian std per indicator added to the oracle's (physical units)"
@@ -96,6 +125,16 @@ class PerceptionConfig:
         "Hz, new indicators this often, held in between (paper: CNN ~15 Hz); at most 1 / step_s",
         min=0.1,
     )
+
+    def __post_init__(self) -> None:
+        try:
+            estimator_entry(self.kind)
+        except ValueError as error:
+            raise ValueError(f"kind: {error}") from None
+        try:
+            check_estimator_params(self.kind, self.params)
+        except ValueError as error:
+            raise ValueError(f"params: {error}") from None
 
 
 @dataclass(frozen=True)
@@ -151,6 +190,10 @@ class RunConfig:
     output: OutputConfig = param(OutputConfig(), "what a run writes besides metrics.json")
 
     def __post_init__(self) -> None:
+        try:
+            check_gives(self.perception.kind, self.controller.reads)
+        except ValueError as error:
+            raise ValueError(f"perception.kind: {error}") from None
         step_hz = 1.0 / self.step_s
         if self.perception.rate_hz > step_hz * (1 + 1e-9):
             raise ValueError(

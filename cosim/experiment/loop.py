@@ -14,7 +14,6 @@ result.
 
 from __future__ import annotations
 
-import contextlib
 import time
 from pathlib import Path
 from typing import Protocol
@@ -25,11 +24,12 @@ from cosim.atomic import atomic_output, check_output, claim_output
 from cosim.bridge import HostPose, SimulationError
 from cosim.controller.base import LaneLayout, Observation
 from cosim.controller.perturb import Perturbed
-from cosim.controller.registry import DRIVERS, make_driver
+from cosim.controller.registry import make_driver
 from cosim.experiment.config import RunConfig
 from cosim.experiment.recording import RUN_OUTPUTS, Recorder
-from cosim.experiment.scene import Scene, initial_car, open_bridge, prepare, resolve_checkpoint
+from cosim.experiment.scene import Scene, initial_car, open_bridge, prepare
 from cosim.experiment.video import Video
+from cosim.perception.registry import make_estimator
 from cosim.perception.seam import Perceived, RateLimited
 from cosim.road.road import Road
 from cosim.sensing.affordance import GroundTruth, ground_truth
@@ -58,16 +58,8 @@ class StepRecorder(Protocol):
 
 def make_perception(cfg: RunConfig, road: Road) -> RateLimited:
     """The perception seam: the Host's indicators at perception.rate_hz, the last estimate
-    held in between."""
-    if cfg.perception.kind == "cnn":
-        from cosim.perception.cnn import CnnEstimator  # loads torch: only for a CNN
-
-        estimate = CnnEstimator(resolve_checkpoint(cfg.perception.checkpoint), road)
-    else:
-        from cosim.perception.oracle import OracleEstimator
-
-        estimate = OracleEstimator(cfg.perception.noise, cfg.seed)
-    return RateLimited(estimate, cfg.perception.rate_hz)
+    held in between (the estimator of perception.kind: cosim.perception.registry)."""
+    return RateLimited(make_estimator(cfg.perception, road, cfg.seed), cfg.perception.rate_hz)
 
 
 class DynamicError:
@@ -98,77 +90,139 @@ def _pose(car: vehicle.CarState) -> HostPose:
     return HostPose(car.x_m, car.y_m, car.yaw_rad, car.ground_speed_mps)
 
 
+class Episode:
+    """One run's closed loop, stepped from outside (a context manager that owns SUMO).
+
+    `start()` starts SUMO and returns the first Observation (what `Driver.initial_state`
+    sees); then, until `end` is set, `observe()` is step 1 and `step(command)` steps 3-5.
+    `simulate` drives it with a Driver, the Gymnasium environment (cosim.env) with an agent's
+    actions: both run exactly these steps.
+    """
+
+    def __init__(self, scene: Scene, recorder: StepRecorder, *, fourteen: bool) -> None:
+        cfg = self.config = scene.config
+        self.scene, self.road, self.recorder = scene, scene.road, recorder
+        self.max_speed_mps = cfg.host.max_speed_kmh / KMH_PER_MPS
+        self.perception = make_perception(cfg, scene.road)
+        self.errors = DynamicError(fourteen)
+        video_path = recorder.path("camera.mp4") if cfg.output.video else None
+        self.video = Video(video_path, cfg, scene.road, self.perception) if video_path else None
+        self.car = initial_car(scene)
+        self.distance_m = 0.0
+        self.progress_m = 0.0  # along the road in the last step
+        self.end: str | None = None  # why the run ended: the loop stops once it is set
+        self.snap: Snapshot | None = None
+        self.truth: GroundTruth | None = None
+        self.perceived: Perceived | None = None
+        self._bridge = open_bridge(scene, recorder.path("sumo.log"))
+        self._lanes: LaneLayout | None = None
+
+    def __enter__(self) -> Episode:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Close the video, then SUMO: a failed run keeps a playable video of it."""
+        try:
+            if self.video is not None:
+                self.video.close()
+                self.video = None
+        finally:
+            self._bridge.close()
+
+    def _observation(self, **perceived) -> Observation:
+        cfg = self.config
+        snap, car, lanes = self.snap, self.car, self._lanes
+        return Observation(
+            snap.t_s, snap, self.road, car, cfg.host.car, self.max_speed_mps, lanes, **perceived
+        )
+
+    def start(self) -> Observation:
+        """Start SUMO and insert every car; the first Observation (no indicators yet)."""
+        self.snap = self._bridge.start(_pose(self.car))
+        self.truth = ground_truth(self.snap, self.road)
+        self._lanes = LaneLayout.at(self.road, self.snap.host.s_m)
+        self.recorder.record(self.snap, self.truth, self.car, HostCommand())
+        return self._observation()
+
+    def observe(self) -> Observation:
+        """1. observe: perceived indicators (held between perception frames), opponents.
+
+        After the end it still answers (the environment's last observation), but the run's
+        dMAE and video count only the steps a driver acted on."""
+        cfg, snap, truth = self.config, self.snap, self.truth
+        perceived = self.perceived = self.perception.observe(snap, truth)
+        if self.end is None:
+            self.errors.add(perceived, truth)
+            if self.video is not None:
+                self.video.add(snap, perceived, truth)
+        readings = opponents(snap, self.road, cfg.sensors.range_m, cfg.sensors.noise, cfg.seed)
+        return self._observation(
+            indicators=perceived.five, dd_indicators=perceived.fourteen, opponents=readings
+        )
+
+    def step(self, command: HostCommand) -> str | None:
+        """3. move, 4. step SUMO, 5. record; returns `end` (None while the run goes on)."""
+        cfg, road = self.config, self.road
+        # 3. move
+        self.car = vehicle.step(cfg.host.car, self.car, command, cfg.step_s)
+        # 4. step SUMO
+        previous_s = self.snap.host.s_m
+        snap = self.snap = self._bridge.step(_pose(self.car))
+        self.truth = ground_truth(snap, road)
+        self._lanes = LaneLayout.at(road, snap.host.s_m)
+        # 5. record
+        self.recorder.record(snap, self.truth, self.car, command)
+        self.progress_m = float(road.ds_between(previous_s, snap.host.s_m))
+        self.distance_m += self.progress_m
+        host = snap.host
+        i = int(road.index(host.s_m))
+        left, right = road.left_border_m[i], road.right_border_m[i]
+        if not right - LOST_MARGIN_M <= host.d_m <= left + LOST_MARGIN_M:
+            self.end = "left_road"
+        elif cfg.duration_s is not None:
+            if snap.t_s >= cfg.duration_s:
+                self.end = "duration"
+        elif self.distance_m >= self.scene.target_distance_m:
+            self.end = "laps" if road.closed else "route_end"
+        if self.end is None and snap.t_s >= self.scene.horizon_s:
+            self.end = "timeout"
+        return self.end
+
+    def stop(self, reason: str) -> None:
+        """End the run here for `reason` (the environment's end on a contact)."""
+        if self.end is None:
+            self.end = reason
+
+    def summary(self) -> dict:
+        """The loop's part of metrics.json."""
+        return {
+            "end_reason": self.end or "timeout",
+            "host_distance_m": self.distance_m,
+            "laps": self.distance_m / self.road.length_m,
+            "dmae": self.errors.result(),
+        }
+
+
 def simulate(scene: Scene, recorder: StepRecorder) -> dict:
     """Drive the Host through the scene; returns the run's summary for metrics.json."""
-    cfg, road = scene.config, scene.road
-    car_params = cfg.host.car
-    max_speed = cfg.host.max_speed_kmh / KMH_PER_MPS
+    cfg = scene.config
     # One core per run (sweeps run one process per core): at these image sizes OpenCV's
     # thread pool only adds hand-offs, and its idle threads slow the CNN beside it (measured:
     # render 0.87 -> 0.51 ms, predict 1.40 -> 0.98 ms at 140x105).
     cv2.setNumThreads(1)
-    driver = make_driver(cfg.controller.kind, cfg.controller.params, cfg.seed)
+    driver = make_driver(cfg.controller.kind, cfg.controller.driver_params, cfg.seed)
     if cfg.controller.perturb.every_s > 0:
         driver = Perturbed(driver, cfg.controller.perturb, cfg.seed)
-    perception = make_perception(cfg, road)
-    errors = DynamicError(fourteen=DRIVERS[cfg.controller.kind].reads == "deepdriving14")
-    video_path = recorder.path("camera.mp4") if cfg.output.video else None
-    video = Video(video_path, cfg, road, perception) if video_path is not None else None
-    car = initial_car(scene)
-    distance, end = 0.0, "timeout"
-    bridge = open_bridge(scene, recorder.path("sumo.log"))
-    # The video is closed however the run ends: a failed run keeps a playable video of it.
-    with bridge, contextlib.closing(video) if video is not None else contextlib.nullcontext():
-        snap = bridge.start(_pose(car))
-        truth = ground_truth(snap, road)
-        lanes = LaneLayout.at(road, snap.host.s_m)
-        obs = Observation(snap.t_s, snap, road, car, car_params, max_speed, lanes)
-        state = driver.initial_state(obs)
-        recorder.record(snap, truth, car, HostCommand())
-        while True:
-            # 1. observe: perceived indicators (held between perception frames), opponents
-            perceived = perception.observe(snap, truth)
-            errors.add(perceived, truth)
-            if video is not None:
-                video.add(snap, perceived, truth)
-            readings = opponents(snap, road, cfg.sensors.range_m, cfg.sensors.noise, cfg.seed)
-            obs = Observation(
-                snap.t_s, snap, road, car, car_params, max_speed, lanes,
-                indicators=perceived.five, dd_indicators=perceived.fourteen, opponents=readings,
-            )  # fmt: skip
-            # 2. decide
-            command, state = driver.decide(obs, state)
-            # 3. move
-            car = vehicle.step(car_params, car, command, cfg.step_s)
-            # 4. step SUMO
-            previous_s = snap.host.s_m
-            snap = bridge.step(_pose(car))
-            truth = ground_truth(snap, road)
-            lanes = LaneLayout.at(road, snap.host.s_m)
-            # 5. record
-            recorder.record(snap, truth, car, command)
-            distance += float(road.ds_between(previous_s, snap.host.s_m))
-            host = snap.host
-            i = int(road.index(host.s_m))
-            left, right = road.left_border_m[i], road.right_border_m[i]
-            if not right - LOST_MARGIN_M <= host.d_m <= left + LOST_MARGIN_M:
-                end = "left_road"
-                break
-            if cfg.duration_s is not None:
-                if snap.t_s >= cfg.duration_s:
-                    end = "duration"
-                    break
-            elif distance >= scene.target_distance_m:
-                end = "laps" if road.closed else "route_end"
-                break
-            if snap.t_s >= scene.horizon_s:
-                break
-    return {
-        "end_reason": end,
-        "host_distance_m": distance,
-        "laps": distance / road.length_m,
-        "dmae": errors.result(),
-    }
+    with Episode(scene, recorder, fourteen=cfg.controller.reads == "deepdriving14") as episode:
+        state = driver.initial_state(episode.start())
+        while episode.end is None:
+            obs = episode.observe()  # 1. observe
+            command, state = driver.decide(obs, state)  # 2. decide
+            episode.step(command)  # 3. move, 4. step SUMO, 5. record
+    return episode.summary()
 
 
 def run(cfg: RunConfig, out_dir: str | Path) -> dict:

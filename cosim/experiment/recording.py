@@ -48,26 +48,18 @@ def count_lane_changes(road, rows: np.ndarray, step_s: float, settle_s: float = 
     return changes
 
 
-class Recorder:
-    """Accumulates one run's per-step data and writes it out at the end."""
+class RunRecord:
+    """One run's per-step data in memory and the metrics computed from it: what the Gymnasium
+    environment keeps of an episode (Recorder adds the run's files)."""
 
-    def __init__(self, folder: Path, config, road) -> None:
-        self.folder = folder
+    def __init__(self, config, road) -> None:
         self.config = config
         self.road = road
         self.contacts = []
         self.host_rows: list[tuple] = []  # t, s, d, speed, steer, accel, brake, lane
-        self._traj = None
-        if config.output.trajectories:
-            # mtime=0: the same run gives byte-identical files. Open for the whole run.
-            raw = gzip.GzipFile(folder / "trajectories.csv.gz", "wb", mtime=0)
-            self._traj_file = io.TextIOWrapper(raw, newline="")
-            self._traj = csv.writer(self._traj_file)
-            self._traj.writerow(TRAJECTORY_COLUMNS)
-        (folder / "config.yaml").write_text(yaml.safe_dump(to_dict(config), sort_keys=False))
 
-    def path(self, name: str) -> Path:
-        return self.folder / name
+    def path(self, name: str) -> Path | None:
+        return None  # nothing is written: no sumo.log, no video
 
     def record(self, snap: Snapshot, truth: GroundTruth, car, command: HostCommand) -> None:
         host = snap.host
@@ -85,42 +77,9 @@ class Recorder:
                 )
             )
         self.contacts.extend(snap.collisions)
-        if self._traj is not None:
-            cars = snap.agents if host is None else (host, *snap.agents)
-            for c in cars:
-                self._traj.writerow(
-                    (
-                        f"{snap.t_s:.4f}",
-                        c.id,
-                        f"{c.x_m:.3f}",
-                        f"{c.y_m:.3f}",
-                        f"{c.yaw_rad:.5f}",
-                        f"{c.speed_mps:.3f}",
-                        c.length_m,
-                        c.width_m,
-                    )
-                )
 
-    def finish(self, status: str, error: str | None, summary: dict, wall_s: float, scene) -> dict:
-        if self._traj is not None:
-            self._traj_file.close()
-        with open(self.folder / "collisions.csv", "w", newline="") as f:
-            writer = csv.writer(f)
-            writer.writerow(COLLISION_COLUMNS)
-            for c in self.contacts:
-                writer.writerow(
-                    (f"{c.t_s:.4f}", c.a, c.b, c.kind, f"{c.rel_speed_mps:.3f}", c.source, c.damage)
-                )
-        metrics = self._metrics(status, error, summary, wall_s, scene)
-        write_json(self.folder / "metrics.json", metrics)
-        if self.config.output.plot and self.host_rows:
-            from cosim.experiment.plot import plot_run
-
-            rows = np.array(self.host_rows)
-            plot_run(self.folder / "run.png", rows, self.road, self.contacts, metrics)
-        return metrics
-
-    def _metrics(self, status, error, summary, wall_s, scene) -> dict:
+    def metrics(self, status, error, summary, wall_s, scene) -> dict:
+        """metrics.json's content."""
         cfg = self.config
         rows = np.array(self.host_rows) if self.host_rows else np.zeros((0, 8))
         host_contacts = [c for c in self.contacts if "host" in (c.a, c.b)]
@@ -157,3 +116,60 @@ class Recorder:
             "steps_per_s": steps / wall_s if wall_s > 0 else 0.0,
         }
         return out
+
+
+class Recorder(RunRecord):
+    """Accumulates one run's per-step data and writes it out at the end."""
+
+    def __init__(self, folder: Path, config, road) -> None:
+        super().__init__(config, road)
+        self.folder = folder
+        self._traj = None
+        if config.output.trajectories:
+            # mtime=0: the same run gives byte-identical files. Open for the whole run.
+            raw = gzip.GzipFile(folder / "trajectories.csv.gz", "wb", mtime=0)
+            self._traj_file = io.TextIOWrapper(raw, newline="")
+            self._traj = csv.writer(self._traj_file)
+            self._traj.writerow(TRAJECTORY_COLUMNS)
+        (folder / "config.yaml").write_text(yaml.safe_dump(to_dict(config), sort_keys=False))
+
+    def path(self, name: str) -> Path:
+        return self.folder / name
+
+    def record(self, snap: Snapshot, truth: GroundTruth, car, command: HostCommand) -> None:
+        super().record(snap, truth, car, command)
+        if self._traj is not None:
+            host = snap.host
+            cars = snap.agents if host is None else (host, *snap.agents)
+            for c in cars:
+                self._traj.writerow(
+                    (
+                        f"{snap.t_s:.4f}",
+                        c.id,
+                        f"{c.x_m:.3f}",
+                        f"{c.y_m:.3f}",
+                        f"{c.yaw_rad:.5f}",
+                        f"{c.speed_mps:.3f}",
+                        c.length_m,
+                        c.width_m,
+                    )
+                )
+
+    def finish(self, status: str, error: str | None, summary: dict, wall_s: float, scene) -> dict:
+        if self._traj is not None:
+            self._traj_file.close()
+        with open(self.folder / "collisions.csv", "w", newline="") as f:
+            writer = csv.writer(f)
+            writer.writerow(COLLISION_COLUMNS)
+            for c in self.contacts:
+                writer.writerow(
+                    (f"{c.t_s:.4f}", c.a, c.b, c.kind, f"{c.rel_speed_mps:.3f}", c.source, c.damage)
+                )
+        metrics = self.metrics(status, error, summary, wall_s, scene)
+        write_json(self.folder / "metrics.json", metrics)
+        if self.config.output.plot and self.host_rows:
+            from cosim.experiment.plot import plot_run
+
+            rows = np.array(self.host_rows)
+            plot_run(self.folder / "run.png", rows, self.road, self.contacts, metrics)
+        return metrics

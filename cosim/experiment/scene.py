@@ -12,9 +12,8 @@ from pathlib import Path
 
 from cosim.bridge import Bridge, HostSpec
 from cosim.config.io import ConfigError
-from cosim.controller.registry import DRIVERS
 from cosim.experiment.config import RunConfig
-from cosim.paths import REPO_ROOT
+from cosim.perception.registry import check_gives, resolve_checkpoint
 from cosim.road.build import road_from_net
 from cosim.road.net import RouteError, resolve_network
 from cosim.road.road import Road
@@ -39,8 +38,11 @@ class Scene:
     target_distance_m: float  # the Host's distance along the route that ends the run
 
 
-def prepare(cfg: RunConfig) -> Scene:
-    """Resolve the network and route, the agents and the Host's start; raise on bad input."""
+def prepare(cfg: RunConfig, reads: str | None = None) -> Scene:
+    """Resolve the network and route, the agents and the Host's start; raise on bad input.
+
+    `reads`: the indicator set the perception must give (default: what the configured driver
+    reads; the Gymnasium environment's agent reads what the environment is set to)."""
     try:
         net_path = resolve_network(cfg.network)
     except RouteError as error:
@@ -76,24 +78,19 @@ def prepare(cfg: RunConfig) -> Scene:
         target = cfg.laps * road.length_m
     else:
         target = min(cfg.laps * road.length_m, road.length_m - start_s - car.length_m)
+    reads = reads or cfg.controller.reads
     if cfg.perception.kind == "cnn":
         from cosim.perception.cnn import check_compatible  # loads torch: only for a CNN
 
-        reads = DRIVERS[cfg.controller.kind].reads
         check_compatible(resolve_checkpoint(cfg.perception.checkpoint), reads)
+    else:
+        try:
+            check_gives(cfg.perception.kind, reads)
+        except ValueError as error:
+            raise ConfigError(f"perception.kind: {error}") from None
     stall_s = target / MIN_MEAN_SPEED_MPS + 30.0
     horizon = cfg.duration_s if cfg.duration_s is not None else stall_s
     return Scene(cfg, net_path, road, profiles, host, agents, horizon, target)
-
-
-def resolve_checkpoint(path: str | None) -> Path:
-    """A checkpoint path as given, or else relative to the repository (`models/compact.pt`)."""
-    if path is None:
-        raise ConfigError("perception.checkpoint: required with perception.kind cnn")
-    for candidate in (Path(path), REPO_ROOT / path):
-        if candidate.is_file():
-            return candidate
-    raise ConfigError(f"perception.checkpoint: {path}: no such file")
 
 
 def open_bridge(scene: Scene, log_path: str | Path | None = None, **overrides) -> Bridge:
