@@ -1,8 +1,17 @@
-"""cosim: direct-perception driving on SUMO (README.md; the layout: docs/architecture.md)."""
+"""cosim: direct-perception driving on SUMO (README.md; the layout: docs/architecture.md).
+
+The public API, for notebooks, scripts and plugins (docs/plugins.md):
+
+    from cosim import HostCommand, Observation, Driver, run, load_config, sweep
+
+Each name is imported when first used, so `import cosim` stays light: it loads neither SUMO
+nor torch nor matplotlib.
+"""
 
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING, Any
 
 # NumPy's OpenBLAS starts a worker thread per core, and after each BLAS call (the renderer's
 # small matmuls) the worker spins on the other core waiting for more. On this 2-core machine
@@ -10,3 +19,49 @@ import os
 # it). cosim runs one process per core (sweeps run several), so one BLAS thread is right. It
 # must be set before NumPy's first import, hence here; a value the user set is kept.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+# name -> the module that defines it
+_PUBLIC = {
+    "HostCommand": "cosim.sim.state",
+    "Observation": "cosim.controller.base",
+    "Driver": "cosim.controller.base",
+    "Estimator": "cosim.perception.seam",
+    "Perceived": "cosim.perception.seam",
+    "RunConfig": "cosim.experiment.config",
+    "load_config": "cosim.api",
+    "run": "cosim.api",
+    "sweep": "cosim.api",
+}
+__all__ = [
+    "Driver",
+    "Estimator",
+    "HostCommand",
+    "Observation",
+    "Perceived",
+    "RunConfig",
+    "load_config",
+    "run",
+    "sweep",
+]
+
+if TYPE_CHECKING:
+    from cosim.api import load_config, run, sweep
+    from cosim.controller.base import Driver, Observation
+    from cosim.experiment.config import RunConfig
+    from cosim.perception.seam import Estimator, Perceived
+    from cosim.sim.state import HostCommand
+
+
+def __getattr__(name: str) -> Any:
+    module = _PUBLIC.get(name)
+    if module is None:
+        raise AttributeError(f"module 'cosim' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value  # the next look-up is a plain attribute
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})

@@ -74,9 +74,13 @@ def _layers() -> tuple[dict[str, str], dict[str, set[str]]]:
 PREFIX_LAYER, ALLOWED = _layers()
 
 
+def _covers(prefix: str, module: str) -> bool:
+    """The table's `cosim` is the package's __init__ alone; any other entry is a prefix."""
+    return module == prefix or (prefix != "cosim" and module.startswith(prefix + "."))
+
+
 def _layer(module: str) -> str:
-    prefix = max((p for p in PREFIX_LAYER if module == p or module.startswith(p + ".")), key=len)
-    return PREFIX_LAYER[prefix]
+    return PREFIX_LAYER[max((p for p in PREFIX_LAYER if _covers(p, module)), key=len)]
 
 
 def test_the_table_names_every_layer_and_every_module_has_one() -> None:
@@ -84,7 +88,7 @@ def test_the_table_names_every_layer_and_every_module_has_one() -> None:
     for layer, targets in ALLOWED.items():
         assert targets <= set(ALLOWED) | {"*"}, f"{layer}: unknown layers {targets - set(ALLOWED)}"
     for module in MODULES:
-        assert any(module == p or module.startswith(p + ".") for p in PREFIX_LAYER), module
+        assert any(_covers(p, module) for p in PREFIX_LAYER), f"{module}: in no layer"
 
 
 @pytest.mark.parametrize("module", sorted(MODULES))
@@ -137,3 +141,26 @@ def test_a_run_without_a_cnn_does_not_load_torch_or_the_builders() -> None:
         [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT
     )
     assert out.stdout.strip() == "[]"
+
+
+def test_import_cosim_is_light() -> None:
+    code = (
+        "import sys, cosim;"
+        "print(True, sorted(m for m in sys.modules"
+        " if m.split('.')[0] in ('torch', 'libsumo', 'traci', 'matplotlib', 'cv2')"
+        " or (m.startswith('cosim.') and m != 'cosim')))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT
+    )
+    assert out.stdout.strip() == "True []"
+
+
+def test_the_public_api() -> None:
+    import cosim
+
+    assert {"HostCommand", "Observation", "Driver", "run", "load_config", "sweep"} <= set(
+        cosim.__all__
+    )
+    for name in cosim.__all__:
+        assert getattr(cosim, name) is not None, name

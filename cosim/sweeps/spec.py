@@ -173,8 +173,21 @@ def _apply(data: dict[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]
     return data
 
 
-def load_sweep(path: str | Path, overrides: tuple[str, ...] | list[str] = ()) -> Sweep:
-    """Read and check a sweep file; `overrides` ("a.b=value") extend its `set`."""
+def apply_overrides(
+    data: Mapping[str, Any], overrides: Mapping[str, Any], where: str = ""
+) -> dict[str, Any]:
+    """An experiment mapping with `overrides` applied as a sweep's `set` is: dotted paths
+    and/or nested mappings, a section's mapping changing only the keys it names."""
+    return _apply(dict(data), flatten(overrides, where))
+
+
+def load_sweep(
+    path: str | Path,
+    overrides: tuple[str, ...] | list[str] = (),
+    extra: Mapping[str, Any] | None = None,
+) -> Sweep:
+    """Read and check a sweep file; `overrides` ("a.b=value") and then `extra` (a mapping, as
+    `set` takes) extend its `set`."""
     path = Path(path)
     raw = load_yaml(path)
     unknown = [k for k in raw if k not in SWEEP_KEYS]
@@ -188,6 +201,7 @@ def load_sweep(path: str | Path, overrides: tuple[str, ...] | list[str] = ()) ->
     for text in overrides:
         key, value = parse_override(text)
         fixed.update(flatten({key: value}, "--set "))
+    fixed.update(flatten(extra or {}, ""))
     grid = dict(raw.get("grid") or {})
     axes = {}
     for key, spec in grid.items():
