@@ -1,5 +1,12 @@
 """The only module that talks to SUMO: start it, insert the cars, push the Host, read the scene.
 
+It also chooses the binding. `binding="libsumo"` (the default) runs SUMO in this process, the
+fast way, one simulation per process. TraCI talks to a SUMO process instead: `gui=True` starts
+sumo-gui (libsumo's GUI is experimental), where the Host is highlighted and the view follows
+it; `binding="traci"` starts a headless sumo; `binding="auto"` (the Gymnasium environment's)
+takes libsumo unless another session holds it in this process. Every binding takes the same
+calls and returns the same doubles, so a run gives the same results on each.
+
 Conversions between SUMO and cosim live here and nowhere else:
 - SUMO reports and takes a vehicle's FRONT BUMPER centre; cosim uses the body centre.
 - SUMO's angle is in degrees clockwise from north; cosim's yaw is radians counter-clockwise
@@ -16,11 +23,14 @@ lateral wandering (lcSigma) and lateral gaps to a Host that straddles a lane are
 from __future__ import annotations
 
 import contextlib
+import io
 import math
 import shutil
+import subprocess
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Literal
 
 import libsumo
 
@@ -45,6 +55,11 @@ class SimulationError(RuntimeError):
 
 # What libsumo raises when SUMO refuses a command, or dies (a closed connection is fatal).
 SUMO_ERRORS = (libsumo.TraCIException, libsumo.FatalTraCIError)
+TRACI_RETRIES = 600  # x 0.05 s: how long SUMO may take to load the network and listen
+GUI_VIEW = "View #0"  # sumo-gui's first (only) view
+GUI_ZOOM = 3000.0  # %, about 100 m across the view around the Host
+GUI_HIGHLIGHT = (255, 0, 180, 255)  # RGBA of the circle drawn around the Host
+_libsumo_in_use: list[Bridge] = []  # the session holding this process's libsumo, if any
 
 
 def yaw_from_sumo_angle(angle_deg: float) -> float:
@@ -101,6 +116,9 @@ class Bridge:
         horizon_s: float,
         lateral_resolution_m: float = 0.8,
         log_path: str | Path | None = None,
+        binding: Literal["libsumo", "traci", "auto"] = "libsumo",
+        gui: bool = False,
+        gui_delay_ms: float = 0.0,
     ) -> None:
         self.net_path = Path(net_path)
         self.road = road
@@ -112,6 +130,11 @@ class Bridge:
         self.horizon_s = horizon_s
         self.lateral_resolution_m = lateral_resolution_m
         self.log_path = log_path
+        self.binding = binding
+        self.gui = gui
+        self.gui_delay_ms = gui_delay_ms
+        self._sumo = libsumo  # the binding: libsumo, or a TraCI connection to sumo-gui
+        self._errors: tuple[type[BaseException], ...] = SUMO_ERRORS
         self._tmp: Path | None = None
         self._open = False
         self._sizes: dict[str, tuple[float, float]] = {}
@@ -134,7 +157,9 @@ class Bridge:
             self._open = False
             # A fatal SUMO error may have closed it already: nothing left to release then.
             with contextlib.suppress(Exception):
-                libsumo.close()
+                self._sumo.close()
+            if self in _libsumo_in_use:
+                _libsumo_in_use.remove(self)
         if self._tmp is not None:
             shutil.rmtree(self._tmp, ignore_errors=True)
             self._tmp = None
@@ -162,16 +187,55 @@ class Bridge:
         ]  # fmt: skip
         if self.lateral_resolution_m > 0:
             args += ["--lateral-resolution", f"{self.lateral_resolution_m:g}"]
-        try:
-            libsumo.start(args)
-        except Exception as error:
-            raise SimulationError(f"SUMO did not start: {_reason(error)}") from None
+        self._connect(args)
         self._open = True
         try:
             self._insert(host_pose)
-            return self.step(host_pose)
-        except SUMO_ERRORS as error:
+            snap = self.step(host_pose)
+            if self.gui and self.host is not None:
+                self._sumo.vehicle.highlight(HOST_ID, GUI_HIGHLIGHT)
+                self._sumo.gui.trackVehicle(GUI_VIEW, HOST_ID)
+                self._sumo.gui.setZoom(GUI_VIEW, GUI_ZOOM)
+            return snap
+        except self._errors as error:
             raise SimulationError(_reason(error)) from None
+
+    def _connect(self, args: list[str]) -> None:
+        """Start SUMO with `args`: in this process (libsumo), or a sumo / sumo-gui process
+        (TraCI)."""
+        traci_wanted = self.gui or self.binding == "traci"
+        if not traci_wanted and not (self.binding == "auto" and _libsumo_in_use):
+            if _libsumo_in_use:
+                raise SimulationError(
+                    "libsumo runs one simulation per process and another one is open here: "
+                    "close it first, or run each in its own process"
+                )
+            try:
+                libsumo.start(args)
+            except Exception as error:
+                raise SimulationError(f"SUMO did not start: {_reason(error)}") from None
+            _libsumo_in_use.append(self)
+            return
+        import sumolib  # TraCI: only for a GUI run or a second session in this process
+        import traci
+
+        self._errors = (*SUMO_ERRORS, traci.TraCIException, traci.FatalTraCIError)
+        program = "sumo-gui" if self.gui else "sumo"
+        args = [sumolib.checkBinary(program), *args[1:]]
+        if self.gui:
+            args += ["--start", "--quit-on-end", "--delay", f"{self.gui_delay_ms:g}"]
+        port = sumolib.miscutils.getFreeSocketPort()
+        process = subprocess.Popen([*args, "--remote-port", str(port)], stdout=subprocess.DEVNULL)
+        try:
+            # TraCI prints each retry while SUMO loads the network: not the run's output.
+            with contextlib.redirect_stdout(io.StringIO()):
+                self._sumo = traci.connect(
+                    port, numRetries=TRACI_RETRIES, proc=process, waitBetweenRetries=0.05
+                )
+        except Exception as error:
+            process.kill()
+            process.wait()
+            raise SimulationError(f"{program} did not start: {_reason(error)}") from None
 
     def _route_from(self, edge: str) -> str:
         """A route id that starts at `edge` and runs for the whole horizon (loops repeated)."""
@@ -183,9 +247,9 @@ class Bridge:
         if self.road.closed:
             laps = int(math.ceil(self.horizon_s * 40.0 / self.road.length_m)) + 2  # 40 m/s bound
             seq = edges[k:] + edges[:k]
-            libsumo.route.add(route_id, seq * laps)
+            self._sumo.route.add(route_id, seq * laps)
         else:
-            libsumo.route.add(route_id, edges[k:])
+            self._sumo.route.add(route_id, edges[k:])
         self._routes.add(route_id)
         return route_id
 
@@ -196,19 +260,19 @@ class Bridge:
         if self.host is not None:
             length = self.host.length_m
             edge, pos = self.road.sumo_position(self.host.s_m + length / 2)
-            libsumo.vehicle.add(
+            self._sumo.vehicle.add(
                 HOST_ID, self._route_from(edge), typeID="host", departPos=f"{pos:.3f}",
                 departLane=str(self.host.lane_index), departSpeed="0",
             )  # fmt: skip
-            libsumo.vehicle.setSpeedMode(HOST_ID, 0)  # SUMO must not brake or cap the Host
-            libsumo.vehicle.setLaneChangeMode(HOST_ID, 0)
+            self._sumo.vehicle.setSpeedMode(HOST_ID, 0)  # SUMO must not brake or cap the Host
+            self._sumo.vehicle.setLaneChangeMode(HOST_ID, 0)
             self._sizes[HOST_ID] = (self.host.length_m, self.host.width_m)
 
     def _add_agent(self, agent: AgentPlacement) -> None:
         length, width = vehicle_size(self.profiles[agent.profile])
         edge, pos = self.road.sumo_position(agent.s_m + length / 2)
         lanes = len(self.road.lanes_at(agent.s_m)[0])
-        libsumo.vehicle.add(
+        self._sumo.vehicle.add(
             agent.id, self._route_from(edge), typeID=agent.profile, departPos=f"{pos:.3f}",
             departLane=str(min(agent.lane_index, lanes - 1)), departSpeed="desired",
         )  # fmt: skip
@@ -218,7 +282,8 @@ class Bridge:
     # ------------------------------------------------------------------ stepping
     def step(self, host_pose: HostPose | None) -> Snapshot:
         """Push the Host's pose, advance SUMO one step and read the scene."""
-        vehicle = libsumo.vehicle
+        sumo = self._sumo
+        vehicle = sumo.vehicle
         try:
             if host_pose is not None and self.host is not None:
                 fx, fy = front_from_centre(
@@ -228,22 +293,22 @@ class Bridge:
                 angle = sumo_angle_from_yaw(host_pose.yaw_rad)
                 vehicle.moveToXY(HOST_ID, "", -1, fx, fy, angle, 2, MOVE_MATCH_RADIUS_M)
                 self._host_pose = host_pose
-            libsumo.simulationStep()
+            sumo.simulationStep()
             self._step += 1
-            collisions = [(c.collider, c.victim) for c in libsumo.simulation.getCollisions()]
+            collisions = [(c.collider, c.victim) for c in sumo.simulation.getCollisions()]
             if not self.road.closed:
                 self._reinsert_arrived()
             return self._snapshot(collisions)
-        except SUMO_ERRORS as error:
+        except self._errors as error:
             raise SimulationError(_reason(error)) from None
 
     def _reinsert_arrived(self) -> None:
         """On an open route, Agents that reached its end start again upstream."""
-        for vid in libsumo.simulation.getArrivedIDList():
+        for vid in self._sumo.simulation.getArrivedIDList():
             if vid == HOST_ID or vid not in self._respawn:
                 continue
             first = self.road.edges[0]
-            libsumo.vehicle.add(
+            self._sumo.vehicle.add(
                 vid, self._route_from(first), typeID=self._respawn[vid].profile,
                 departPos="base", departLane="best", departSpeed="desired",
             )  # fmt: skip
@@ -258,7 +323,7 @@ class Bridge:
         return info
 
     def _snapshot(self, collisions: list[tuple[str, str]]) -> Snapshot:
-        vehicle = libsumo.vehicle
+        vehicle = self._sumo.vehicle
         road = self.road
         agents: list[VehicleState] = []
         host: VehicleState | None = None
@@ -296,7 +361,7 @@ class Bridge:
 
     def bare_step(self) -> None:
         """One SUMO step and nothing else: the physical floor the benchmarks compare with."""
-        libsumo.simulationStep()
+        self._sumo.simulationStep()
 
 
 def _reason(error: BaseException) -> str:

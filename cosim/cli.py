@@ -38,7 +38,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     from cosim.experiment.config import load_run_config
     from cosim.experiment.loop import run
 
-    cfg = load_run_config(args.config, args.set or [])
+    overrides = [*(args.set or []), *(["sumo.gui=true"] if args.gui else [])]
+    cfg = load_run_config(args.config, overrides)
     out = Path(args.out) if args.out else Path("runs") / Path(args.config).stem
     metrics = run(cfg, out)
     col, dmg = metrics["collisions"], metrics["damage"]
@@ -248,6 +249,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("config", help="experiment YAML")
     p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE", help="override a key")
     p.add_argument("--out", help="output folder (default runs/<config name>)")
+    p.add_argument(
+        "--gui", action="store_true", help="watch it in sumo-gui (the same as --set sumo.gui=true)"
+    )
     p.set_defaults(func=cmd_run)
 
     nets = sub.add_parser("nets", help="track networks").add_subparsers(dest="what", required=True)

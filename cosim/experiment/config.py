@@ -152,6 +152,14 @@ class SumoConfig:
         "m, SUMO sublane width; > 0 enables the sublane model (lcSigma zigzag, lateral gaps)",
         min=0,
     )
+    gui: bool = param(
+        False,
+        "run in sumo-gui (through TraCI; the Host highlighted, the view following it) instead "
+        "of headless libsumo; the same seed gives the same results",
+    )
+    gui_delay_ms: float | None = param(
+        None, "ms sumo-gui waits each step (gui: true); null: step_s, about real time", min=0
+    )
 
 
 @dataclass(frozen=True)

@@ -96,10 +96,12 @@ class Episode:
     `start()` starts SUMO and returns the first Observation (what `Driver.initial_state`
     sees); then, until `end` is set, `observe()` is step 1 and `step(command)` steps 3-5.
     `simulate` drives it with a Driver, the Gymnasium environment (cosim.env) with an agent's
-    actions: both run exactly these steps.
+    actions: both run exactly these steps. `binding`: the bridge's (cosim.bridge).
     """
 
-    def __init__(self, scene: Scene, recorder: StepRecorder, *, fourteen: bool) -> None:
+    def __init__(
+        self, scene: Scene, recorder: StepRecorder, *, fourteen: bool, binding: str = "libsumo"
+    ) -> None:
         cfg = self.config = scene.config
         self.scene, self.road, self.recorder = scene, scene.road, recorder
         self.max_speed_mps = cfg.host.max_speed_kmh / KMH_PER_MPS
@@ -114,7 +116,7 @@ class Episode:
         self.snap: Snapshot | None = None
         self.truth: GroundTruth | None = None
         self.perceived: Perceived | None = None
-        self._bridge = open_bridge(scene, recorder.path("sumo.log"))
+        self._bridge = open_bridge(scene, recorder.path("sumo.log"), binding=binding)
         self._lanes: LaneLayout | None = None
 
     def __enter__(self) -> Episode:

@@ -106,6 +106,8 @@ def open_bridge(scene: Scene, log_path: str | Path | None = None, **overrides) -
         horizon_s=scene.horizon_s,
         lateral_resolution_m=cfg.sumo.lateral_resolution_m,
         log_path=log_path,
+        gui=cfg.sumo.gui,
+        gui_delay_ms=cfg.step_s * 1000 if cfg.sumo.gui_delay_ms is None else cfg.sumo.gui_delay_ms,
     )
     return Bridge(scene.net_path, scene.road, **(options | overrides))
 

@@ -1,0 +1,84 @@
+"""The bridge's bindings: libsumo (the default), TraCI to a sumo process, and sumo-gui
+(`sumo.gui: true`, `cosim run --gui`) under Xvfb. The same seed gives the same run on each."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from cosim.bridge import SimulationError
+from cosim.controller.registry import make_driver
+from cosim.experiment.config import config_from_dict
+from cosim.experiment.loop import Episode
+from cosim.experiment.recording import RunRecord
+from cosim.experiment.scene import open_bridge, prepare
+
+ROOT = Path(__file__).resolve().parent.parent
+XVFB = shutil.which("xvfb-run")
+SHORT = ["laps=0.1", "agents.count=10", "perception.kind=oracle", "output.video=false",
+         "output.plot=false"]  # fmt: skip
+
+
+def _drive(binding: str, steps: int) -> RunRecord:
+    cfg = config_from_dict({}, ["agents.count=10", "seed=2"])
+    scene = prepare(cfg)
+    record = RunRecord(cfg, scene.road)
+    driver = make_driver(cfg.controller.kind, cfg.controller.driver_params, cfg.seed)
+    with Episode(scene, record, fourteen=False, binding=binding) as episode:
+        state = driver.initial_state(episode.start())
+        for _ in range(steps):
+            command, state = driver.decide(episode.observe(), state)
+            episode.step(command)
+    return record
+
+
+@pytest.mark.slow
+def test_traci_gives_the_same_run_as_libsumo() -> None:
+    libsumo, traci = _drive("libsumo", 300), _drive("traci", 300)
+    assert traci.host_rows == libsumo.host_rows
+    assert traci.contacts == libsumo.contacts
+
+
+@pytest.mark.slow
+def test_libsumo_holds_one_simulation_per_process_and_auto_takes_traci() -> None:
+    cfg = config_from_dict({}, ["agents.count=2"])
+    scene = prepare(cfg)
+    with open_bridge(scene) as first:
+        first.start()
+        with (
+            pytest.raises(SimulationError, match="one simulation per process"),
+            open_bridge(scene) as second,
+        ):
+            second.start()
+        with open_bridge(scene, binding="auto") as third:
+            snap = third.start()
+            assert type(third._sumo).__module__ == "traci.connection"
+            assert len(snap.agents) == 2
+    with open_bridge(scene) as again:  # released: libsumo is free again
+        again.start()
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(XVFB is None, reason="needs xvfb-run (.ci/run installs xvfb)")
+def test_a_gui_run_gives_the_headless_runs_results(tmp_path) -> None:
+    command = [sys.executable, "-m", "cosim.cli", "run", "experiments/quickstart.yaml"]
+    for key in SHORT:
+        command += ["--set", key]
+    subprocess.run([*command, "--out", str(tmp_path / "headless")], cwd=ROOT, check=True)
+    subprocess.run(
+        [XVFB, "-a", *command, "--gui", "--set", "sumo.gui_delay_ms=0",
+         "--out", str(tmp_path / "gui")],
+        cwd=ROOT, check=True, timeout=300,
+    )  # fmt: skip
+    runs = {}
+    for name in ("headless", "gui"):
+        metrics = json.loads((tmp_path / name / "metrics.json").read_text())
+        metrics.pop("wall_time_s"), metrics.pop("steps_per_s")
+        runs[name] = metrics, (tmp_path / name / "collisions.csv").read_text()
+    assert runs["gui"] == runs["headless"]
+    assert runs["gui"][0]["status"] == "ok" and runs["gui"][0]["laps"] >= 0.1
