@@ -5,7 +5,8 @@ The public API, for notebooks, scripts and plugins (docs/plugins.md):
     from cosim import HostCommand, Observation, Driver, run, load_config, sweep
 
 Each name is imported when first used, so `import cosim` stays light: it loads neither SUMO
-nor torch nor matplotlib.
+nor torch nor matplotlib. It registers the Gymnasium environment `cosim/Highway-v0`
+(cosim.env.highway), whose module is loaded only when an environment is made.
 """
 
 from __future__ import annotations
@@ -20,6 +21,8 @@ from typing import TYPE_CHECKING, Any
 # must be set before NumPy's first import, hence here; a value the user set is kept.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+ENV_ID = "cosim/Highway-v0"
+
 # name -> the module that defines it
 _PUBLIC = {
     "HostCommand": "cosim.sim.state",
@@ -33,6 +36,7 @@ _PUBLIC = {
     "sweep": "cosim.api",
 }
 __all__ = [
+    "ENV_ID",
     "Driver",
     "Estimator",
     "HostCommand",
@@ -65,3 +69,13 @@ def __getattr__(name: str) -> Any:
 
 def __dir__() -> list[str]:
     return sorted({*globals(), *__all__})
+
+
+def _register_env() -> None:
+    from gymnasium.envs.registration import register, registry
+
+    if ENV_ID not in registry:
+        register(id=ENV_ID, entry_point="cosim.env.highway:HighwayEnv")
+
+
+_register_env()

@@ -121,6 +121,7 @@ def cmd_config_show(args: argparse.Namespace) -> int:
 def reference_sections() -> list[tuple[type, str, str]]:
     """The config classes of the reference page: (class, title, key prefix)."""
     from cosim.collect import CollectConfig, ScenarioConfig
+    from cosim.env.highway import EnvConfig
     from cosim.experiment.config import RunConfig
     from cosim.perception.training.config import TrainConfig
 
@@ -133,6 +134,12 @@ def reference_sections() -> list[tuple[type, str, str]]:
             "Training configuration (`cosim train`; empty: the model's default recipe, "
             "cosim/perception/training/config.py)",
             "",
+        ),
+        (
+            EnvConfig,
+            "Gymnasium environment (`cosim/Highway-v0`: the `env` keyword of `gymnasium.make`, "
+            "or an `env:` section of its experiment file)",
+            "env.",
         ),
     ]
 

@@ -143,10 +143,10 @@ def test_a_run_without_a_cnn_does_not_load_torch_or_the_builders() -> None:
     assert out.stdout.strip() == "[]"
 
 
-def test_import_cosim_is_light() -> None:
+def test_import_cosim_is_light_and_registers_the_environment() -> None:
     code = (
-        "import sys, cosim;"
-        "print(True, sorted(m for m in sys.modules"
+        "import sys, cosim, gymnasium;"
+        "print(cosim.ENV_ID in gymnasium.registry, sorted(m for m in sys.modules"
         " if m.split('.')[0] in ('torch', 'libsumo', 'traci', 'matplotlib', 'cv2')"
         " or (m.startswith('cosim.') and m != 'cosim')))"
     )

@@ -86,7 +86,9 @@ def _all_cases() -> list[Any]:
     """One pytest case per key: (command, key, [(what, YAML text), ...])."""
     cases = []
     for cls, _, prefix in reference_sections():
-        command = {"RunConfig": "run", "TrainConfig": "train"}.get(cls.__name__, "collect")
+        command = {"RunConfig": "run", "TrainConfig": "train", "EnvConfig": "env"}.get(
+            cls.__name__, "collect"
+        )
         for path, tp, field in config_keys(cls, prefix):
             key = path.replace("scenarios.NAME.", f"scenarios.{SCENARIO}.")
             values = _cases(tp, field)
@@ -120,6 +122,9 @@ def inputs(tmp_path_factory) -> Path:
 def test_nonsense_is_one_line_exit_2_and_nothing_written(
     inputs, capsys, command, key, values
 ) -> None:
+    if command == "env":  # the Gymnasium environment's keys: no command, the same parser
+        _env_nonsense(key, values)
+        return
     before = sorted(p.name for p in inputs.iterdir())
     for what, text in values:
         code = main([command, str(inputs / f"{command}.yaml"), "--out", str(inputs / "out"),
@@ -129,3 +134,15 @@ def test_nonsense_is_one_line_exit_2_and_nothing_written(
         assert len(err.splitlines()) == 1 and err.startswith("error: "), (what, err)
         assert key.split(".")[0] in err, (what, err)
         assert sorted(p.name for p in inputs.iterdir()) == before, what
+
+
+def _env_nonsense(key: str, values: list[tuple[str, str]]) -> None:
+    from cosim.config.io import ConfigError, build, parse_yaml, set_path
+    from cosim.env.highway import EnvConfig
+
+    for what, text in values:
+        data = set_path({}, key.removeprefix("env."), parse_yaml(text))
+        with pytest.raises(ConfigError) as info:
+            build(EnvConfig, data, "env")
+        message = str(info.value)
+        assert len(message.splitlines()) == 1 and message.startswith(key), (what, message)
