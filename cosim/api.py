@@ -12,6 +12,7 @@ errors the command prints (ConfigError and the others of cosim.cli) before anyth
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import tempfile
 from collections.abc import Mapping
@@ -19,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from cosim.config.io import ConfigError, load_yaml, to_dict
-from cosim.experiment.config import RunConfig, config_from_dict
+from cosim.experiment.config import OutputConfig, RunConfig, config_from_dict
 from cosim.sweeps.spec import apply_overrides
 
 ConfigLike = RunConfig | Mapping[str, Any] | str | Path | None
@@ -47,15 +48,16 @@ def load_config(config: ConfigLike = None, /, **overrides: Any) -> RunConfig:
 def run(config: ConfigLike = None, /, out: str | Path | None = None, **overrides: Any) -> dict:
     """Run one experiment; returns its metrics (metrics.json's content).
 
-    `out`: the run's folder, as `cosim run --out` (new, empty, or an earlier run's); None runs
-    in a temporary folder that is removed afterwards, keeping only the returned metrics. A
-    SUMO failure mid-run is status "failed" with its reason in "error", as on the command
-    line."""
+    `out`: the run's folder, as `cosim run --out` (new, empty, or an earlier run's). None
+    keeps nothing but the returned metrics: the run goes to a temporary folder, without its
+    video, plot or trajectories (the metrics do not depend on them). A SUMO failure mid-run
+    is status "failed" with its reason in "error", as on the command line."""
     from cosim.experiment.loop import run as run_experiment
 
     cfg = load_config(config, **overrides)
     if out is not None:
         return run_experiment(cfg, out)
+    cfg = dataclasses.replace(cfg, output=OutputConfig(trajectories=False, plot=False, video=False))
     with tempfile.TemporaryDirectory(prefix="cosim-run-") as tmp:
         return run_experiment(cfg, Path(tmp) / "run")
 
