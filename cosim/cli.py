@@ -38,7 +38,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     from cosim.experiment.config import load_run_config
     from cosim.experiment.loop import run
 
-    cfg = load_run_config(args.config, args.set or [])
+    overrides = [*(args.set or []), *(["sumo.gui=true"] if args.gui else [])]
+    cfg = load_run_config(args.config, overrides)
     out = Path(args.out) if args.out else Path("runs") / Path(args.config).stem
     metrics = run(cfg, out)
     col, dmg = metrics["collisions"], metrics["damage"]
@@ -120,6 +121,7 @@ def cmd_config_show(args: argparse.Namespace) -> int:
 def reference_sections() -> list[tuple[type, str, str]]:
     """The config classes of the reference page: (class, title, key prefix)."""
     from cosim.collect import CollectConfig, ScenarioConfig
+    from cosim.env.highway import EnvConfig
     from cosim.experiment.config import RunConfig
     from cosim.perception.training.config import TrainConfig
 
@@ -132,6 +134,12 @@ def reference_sections() -> list[tuple[type, str, str]]:
             "Training configuration (`cosim train`; empty: the model's default recipe, "
             "cosim/perception/training/config.py)",
             "",
+        ),
+        (
+            EnvConfig,
+            "Gymnasium environment (`cosim/Highway-v0`: the `env` keyword of `gymnasium.make`, "
+            "or an `env:` section of its experiment file)",
+            "env.",
         ),
     ]
 
@@ -248,6 +256,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("config", help="experiment YAML")
     p.add_argument("--set", action="append", metavar="KEY.PATH=VALUE", help="override a key")
     p.add_argument("--out", help="output folder (default runs/<config name>)")
+    p.add_argument(
+        "--gui", action="store_true", help="watch it in sumo-gui (the same as --set sumo.gui=true)"
+    )
     p.set_defaults(func=cmd_run)
 
     nets = sub.add_parser("nets", help="track networks").add_subparsers(dest="what", required=True)
