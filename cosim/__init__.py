@@ -23,8 +23,9 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 ENV_ID = "cosim/Highway-v0"
 
-# name -> the module that defines it
+# name -> the module that defines it, or "module:its name there"
 _PUBLIC = {
+    "__version__": "cosim.paths:VERSION",
     "HostCommand": "cosim.sim.state",
     "Observation": "cosim.controller.base",
     "Driver": "cosim.controller.base",
@@ -37,6 +38,7 @@ _PUBLIC = {
 }
 __all__ = [
     "ENV_ID",
+    "__version__",
     "Driver",
     "Estimator",
     "HostCommand",
@@ -52,17 +54,19 @@ if TYPE_CHECKING:
     from cosim.api import load_config, run, sweep
     from cosim.controller.base import Driver, Observation
     from cosim.experiment.config import RunConfig
+    from cosim.paths import VERSION as __version__
     from cosim.perception.seam import Estimator, Perceived
     from cosim.sim.state import HostCommand
 
 
 def __getattr__(name: str) -> Any:
-    module = _PUBLIC.get(name)
-    if module is None:
+    target = _PUBLIC.get(name)
+    if target is None:
         raise AttributeError(f"module 'cosim' has no attribute {name!r}")
     import importlib
 
-    value = getattr(importlib.import_module(module), name)
+    module, _, there = target.partition(":")
+    value = getattr(importlib.import_module(module), there or name)
     globals()[name] = value  # the next look-up is a plain attribute
     return value
 

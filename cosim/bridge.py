@@ -81,6 +81,7 @@ class SimulationError(RuntimeError):
 
 # What libsumo raises when SUMO refuses a command, or dies (a closed connection is fatal).
 SUMO_ERRORS = (libsumo.TraCIException, libsumo.FatalTraCIError)
+SUMO_VERSION = str(getattr(libsumo, "__version__", "unknown"))  # the libsumo that runs SUMO
 TRACI_RETRIES = 600  # x 0.05 s: how long SUMO may take to load the network and listen
 GUI_VIEW = "View #0"  # sumo-gui's first (only) view
 GUI_ZOOM = 3000.0  # %, about 100 m across the view around the Host

@@ -3,6 +3,8 @@
 `prepare` turns a RunConfig into a Scene or raises a one-line error (ConfigError, RouteError,
 TrafficError) naming what is wrong; nothing is written and SUMO is not started before that.
 `open_bridge` starts nothing either: it configures the SUMO session for the scene.
+`input_files` names the files a run reads and `versions` what runs it, for a sweep's Ray
+workers, which may lack the driver's files or run other versions.
 """
 
 from __future__ import annotations
@@ -10,9 +12,10 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from cosim.bridge import Bridge, HostSpec
+from cosim.bridge import SUMO_VERSION, Bridge, HostSpec
 from cosim.config.io import ConfigError
 from cosim.experiment.config import RunConfig
+from cosim.paths import VERSION
 from cosim.perception.registry import check_gives, resolve_checkpoint
 from cosim.road.build import road_from_net
 from cosim.road.net import RouteError, resolve_network
@@ -36,6 +39,25 @@ class Scene:
     agents: list[AgentPlacement]
     horizon_s: float
     target_distance_m: float  # the Host's distance along the route that ends the run
+
+
+def input_files(cfg: RunConfig) -> dict[tuple[str, str], Path]:
+    """The files a run of cfg reads, as (kind, name as configured) -> the file here: its
+    network and, for a CNN, its checkpoint (cosim.paths.staged_inputs takes this mapping).
+    A missing one raises as `prepare` does."""
+    try:
+        files = {("network", cfg.network): resolve_network(cfg.network)}
+    except RouteError as error:
+        raise RouteError(f"network: {error}") from None
+    if cfg.perception.kind == "cnn":
+        path = resolve_checkpoint(cfg.perception.checkpoint)  # raises when there is none
+        files["checkpoint", str(cfg.perception.checkpoint)] = path
+    return files
+
+
+def versions() -> dict[str, str]:
+    """What runs a point in this process: cosim's and SUMO's versions."""
+    return {"cosim": VERSION, "sumo": SUMO_VERSION}
 
 
 def prepare(cfg: RunConfig, reads: str | None = None) -> Scene:

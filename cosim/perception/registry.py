@@ -17,7 +17,7 @@ from typing import Any, Literal
 
 from cosim.config.io import ConfigError
 from cosim.config.plugins import check_keywords, is_import_path, load_class
-from cosim.paths import REPO_ROOT
+from cosim.paths import REPO_ROOT, staged
 from cosim.perception.oracle import OracleEstimator
 from cosim.perception.seam import Estimator
 from cosim.road.road import Road
@@ -38,9 +38,13 @@ class EstimatorEntry:
 
 
 def resolve_checkpoint(path: str | None) -> Path:
-    """A checkpoint path as given, or else relative to the repository (`models/compact.pt`)."""
+    """A staged copy (cosim.paths.staged_inputs), the path as given, or else relative to the
+    repository (`models/compact.pt`)."""
     if path is None:
         raise ConfigError("perception.checkpoint: required with perception.kind cnn")
+    copy = staged("checkpoint", path)
+    if copy is not None:
+        return copy
     for candidate in (Path(path), REPO_ROOT / path):
         if candidate.is_file():
             return candidate

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import sumolib
 
-from cosim.paths import NETS_DIR
+from cosim.paths import NETS_DIR, staged
 
 
 class RouteError(ValueError):
@@ -30,7 +30,11 @@ def shipped_networks() -> list[str]:
 
 
 def resolve_network(name_or_path: str | Path) -> Path:
-    """An existing file -> itself; a shipped network's name -> its .net.xml; else RouteError."""
+    """A staged copy (cosim.paths.staged_inputs); an existing file -> itself; a shipped
+    network's name -> its .net.xml; else RouteError."""
+    copy = staged("network", str(name_or_path))
+    if copy is not None:
+        return copy
     path = Path(name_or_path)
     if path.is_file():
         return path
