@@ -1,4 +1,5 @@
-"""Where sweep points run: local worker processes, or Ray tasks. Both give the same folders.
+"""Where sweep points run: local worker processes (here), or Ray tasks (cosim.sweeps.cluster).
+Both give the same folders.
 
 libsumo holds one simulation per process, so a point never runs in the sweep's own process. A
 local worker is a spawned process that runs points one after another; the parent knows which
@@ -18,8 +19,6 @@ import multiprocessing.connection
 import os
 import shutil
 import signal
-import subprocess
-import sys
 import traceback
 from collections import deque
 from collections.abc import Callable, Iterator
@@ -181,115 +180,3 @@ def local_results(
     finally:
         for w in pool:
             w.stop(force=not clean)
-
-
-# ---------------------------------------------------------------- Ray
-
-
-def check_ray() -> None:
-    try:
-        import ray  # noqa: F401
-    except ImportError:
-        raise ConfigError(
-            "--backend ray: Ray is not installed (pip install 'cosim[ray]')"
-        ) from None
-
-
-def ray_results(
-    jobs: list[Job], runs_dir: Path, *, workers: int | None, address: str | None
-) -> Iterator[tuple[str, dict[str, Any]]]:
-    """Run each job as a Ray task in a fresh worker process; yields (name, metrics).
-
-    With an address the tasks go to that cluster, whose nodes must see runs_dir and the
-    working directory at the same paths (a shared filesystem) and have cosim installed.
-    """
-    import ray
-
-    started = not ray.is_initialized()
-    watchdog = None
-    if started:
-        if address:
-            ray.init(address=address, log_to_driver=False)
-        else:
-            ray.init(num_cpus=workers or None, include_dashboard=False, log_to_driver=False)
-            watchdog = _ray_watchdog()
-    # max_calls=1: one simulation per process (libsumo); no retries: a crash is the point's.
-    task = ray.remote(max_calls=1, num_cpus=1, max_retries=0)(run_point)
-    limit = workers or max(1, int(ray.cluster_resources().get("CPU", 1)))
-    queue = deque(jobs)
-    inflight: dict[Any, Job] = {}
-    cwd = os.getcwd()
-    try:
-        while queue or inflight:
-            while queue and len(inflight) < limit:
-                job = queue.popleft()
-                inflight[task.remote(job[1], str(runs_dir / job[0]), cwd)] = job
-            ready, _ = ray.wait(list(inflight), num_returns=1)
-            for ref in ready:
-                name, data = inflight.pop(ref)
-                try:
-                    metrics = ray.get(ref)
-                except ray.exceptions.RayError as error:
-                    first = (str(error).strip().splitlines() or [""])[0]
-                    why = f"Ray task failed: {type(error).__name__}: {first}"
-                    metrics = write_failed(runs_dir / name, data, why, str(error))
-                yield name, metrics
-    finally:
-        for ref in inflight:
-            ray.cancel(ref, force=True)
-        if watchdog is not None:
-            watchdog.kill()
-            watchdog.wait()
-        if started:
-            ray.shutdown()
-
-
-# Run by _ray_watchdog (Linux): it learns the sweep's descendants, Ray's processes, from /proc
-# twice a second; once its stdin reaches EOF (the sweep has died: the pipe's other end was the
-# sweep's) it kills each one still running (the same process: its start time is checked).
-_WATCHDOG = """
-import os, select, signal, sys
-def stat(pid):
-    try:
-        text = open(f"/proc/{pid}/stat").read()
-    except OSError:
-        return None
-    fields = text[text.rindex(")") + 2 :].split()
-    return int(fields[1]), fields[19]  # ppid, start time
-sweep, me, known = int(sys.argv[1]), os.getpid(), {}
-def learn():
-    procs = {int(n): stat(int(n)) for n in os.listdir("/proc") if n.isdigit()}
-    roots, grown = {sweep, *known}, True
-    while grown:
-        grown = False
-        for pid, st in procs.items():
-            if st and st[0] in roots and pid not in roots and pid != me:
-                roots.add(pid)
-                known[pid] = st[1]
-                grown = True
-while True:
-    learn()
-    if select.select([0], [], [], 0.5)[0] and not os.read(0, 1):
-        break
-learn()
-for pid, start in known.items():
-    st = stat(pid)
-    if st is not None and st[1] == start:
-        try:
-            os.kill(pid, signal.SIGKILL)
-        except OSError:
-            pass
-"""
-
-
-def _ray_watchdog() -> subprocess.Popen | None:
-    """A process that kills the Ray instance this sweep started if the sweep dies without
-    shutting it down (kill -9, a hang-up): Ray's own reaper kills its raylet with SIGKILL,
-    and then its dashboard and runtime-env agents wait ~60 s on the dead GCS before exiting.
-    None where there is no /proc to find them in."""
-    if not os.path.isdir("/proc"):
-        return None
-    return subprocess.Popen(
-        [sys.executable, "-c", _WATCHDOG, str(os.getpid())],
-        stdin=subprocess.PIPE, start_new_session=True,
-    )  # fmt: skip

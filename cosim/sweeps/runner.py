@@ -2,6 +2,7 @@
 
 `cosim sweep SWEEP.yaml --out DIR` (the file format: cosim.sweeps.spec). DIR gets:
   runs/<name>/   each point, written atomically by `experiment.run` (cosim.sweeps.backends)
+                 or, from a Ray task's returned folder, by the sweep (cosim.sweeps.cluster)
   results.csv    one row per point in grid order, rewritten atomically after each point;
                  a point not run yet has status "pending"
   sweep.yaml     the resolved sweep (description, base path, set, grid, point names);
@@ -226,7 +227,9 @@ def run_sweep(
     if workers is not None and workers < 1:
         raise ConfigError(f"--workers: expected a count >= 1, got {workers}")
     if backend == "ray":
-        backends.check_ray()
+        from cosim.sweeps import cluster
+
+        cluster.check_ray()
     elif backend != "local":
         raise ConfigError(f"--backend: expected local or ray, got {backend!r}")
     out_dir = check_output(out_dir, SWEEP_OUTPUTS)
@@ -262,7 +265,7 @@ def run_sweep(
                       f"backend={backend}")  # fmt: skip
         jobs = [(p.name, p.data) for p in todo]
         if backend == "ray":
-            results = backends.ray_results(jobs, runs, workers=workers, address=address)
+            results = cluster.ray_results(jobs, runs, workers=workers, address=address)
         else:
             results = backends.local_results(jobs, runs, workers=n)
         bar = tqdm(
