@@ -20,6 +20,7 @@ the reason, and the sweep goes on.
 from __future__ import annotations
 
 import hashlib
+import logging
 import os
 import subprocess
 import sys
@@ -112,7 +113,7 @@ def _connect(address: str | None, workers: int | None) -> subprocess.Popen | Non
 
     if address:
         try:
-            ray.init(address=address, log_to_driver=False)
+            ray.init(address=address, log_to_driver=False, logging_level=logging.WARNING)
         except (ConnectionError, RuntimeError, ValueError) as error:
             raise ConfigError(
                 f"--address {address}: cannot connect to a Ray cluster ({_first_line(error)})"
@@ -120,7 +121,13 @@ def _connect(address: str | None, workers: int | None) -> subprocess.Popen | Non
         return None
     # "local": a new instance, whatever RAY_ADDRESS or the ray_current_cluster file (left
     # behind by a node that died uncleanly) names.
-    ray.init(address="local", num_cpus=workers, include_dashboard=False, log_to_driver=False)
+    ray.init(
+        address="local",
+        num_cpus=workers,
+        include_dashboard=False,
+        log_to_driver=False,
+        logging_level=logging.WARNING,  # not "Started a local Ray instance" on every sweep
+    )
     return _ray_watchdog()
 
 
