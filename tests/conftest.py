@@ -1,9 +1,11 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
+from sweep_helpers import run_reference
 
 from cosim.road.build import road_from_centreline, road_from_net
 from cosim.road.road import Road
@@ -34,3 +36,9 @@ def one_torch_thread():
     torch.set_num_threads(1)
     yield
     torch.set_num_threads(before)
+
+
+@pytest.fixture(scope="session")
+def reference(tmp_path_factory) -> Path:
+    """The tiny 2 x 2 sweep with local workers, run once, uninterrupted (test_sweep*.py)."""
+    return run_reference(tmp_path_factory.mktemp("reference"))

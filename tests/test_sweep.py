@@ -1,8 +1,8 @@
-"""Sweeps: strict sweep files, point names, results.csv, resume after kill -9, failures, Ray."""
+"""Sweeps: strict sweep files, point names, results.csv, resume after kill -9, failures (local
+workers; Ray: test_sweep_ray.py)."""
 
 from __future__ import annotations
 
-import csv
 import json
 import os
 import signal
@@ -12,52 +12,17 @@ import time
 from pathlib import Path
 
 import pytest
+from sweep_helpers import BASE, LAPS, NAMES, TINY, deterministic, rows, sweep_file
 
 from cosim.cli import main
 from cosim.sweeps.backends import local_results
 from cosim.sweeps.spec import NAME_MAX, load_sweep, point_name
 
-LAPS = 0.025  # about 95 m of the test track: a second or two per point
-BASE = f"""\
-laps: {LAPS}
-agents: {{count: 2}}
-controller: {{kind: autopilot}}
-output: {{plot: false}}
-"""
-TINY = """\
-base: base.yaml
-grid:
-  agents.count: [2, 3]
-  seed: [0, 1]
-"""
-NAMES = [
-    "agents.count=2__seed=0",
-    "agents.count=2__seed=1",
-    "agents.count=3__seed=0",
-    "agents.count=3__seed=1",
-]
 COLUMNS = [
     "agents.count", "seed", "status", "collisions_total", "collisions_host", "damage_host",
     "damage_agents", "laps", "mean_speed_kmh", "wall_time_s", "sumo_warnings_host",
     "dmae_angle", "dmae_to_middle", "dmae_d1", "dmae_d2", "dmae_d3", "point", "error",
 ]  # fmt: skip
-
-
-def _sweep_file(folder: Path, text: str, base: str = BASE) -> Path:
-    folder.mkdir(parents=True, exist_ok=True)
-    (folder / "base.yaml").write_text(base)
-    path = folder / "sweep.yaml"
-    path.write_text(text)
-    return path
-
-
-def _rows(results: Path) -> list[dict[str, str]]:
-    with open(results, newline="") as f:
-        return list(csv.DictReader(f))
-
-
-def _deterministic(results: Path) -> list[dict[str, str]]:
-    return [{k: v for k, v in r.items() if k != "wall_time_s"} for r in _rows(results)]
 
 
 def _last_invocation(log: Path) -> list[str]:
@@ -71,15 +36,6 @@ def _error_line(capsys) -> str:
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "Traceback" not in err, err
     return err
-
-
-@pytest.fixture(scope="module")
-def reference(tmp_path_factory) -> Path:
-    """The tiny 2 x 2 sweep, run once, uninterrupted."""
-    folder = tmp_path_factory.mktemp("reference")
-    sweep = _sweep_file(folder, TINY)
-    assert main(["sweep", str(sweep), "--out", str(folder / "out"), "--workers", "2"]) == 0
-    return folder / "out"
 
 
 # ---------------------------------------------------------------- the sweep file (no SUMO)
@@ -102,33 +58,21 @@ def reference(tmp_path_factory) -> Path:
     ],
 )
 def test_bad_sweep_file_is_one_line_exit_2(tmp_path, capsys, text, message) -> None:
-    sweep = _sweep_file(tmp_path, text)
+    sweep = sweep_file(tmp_path, text)
     assert main(["sweep", str(sweep), "--out", str(tmp_path / "out")]) == 2
     assert message in _error_line(capsys)
     assert not (tmp_path / "out").exists()  # checked before anything is written
 
 
 def test_bad_base_and_options_exit_2(tmp_path, capsys) -> None:
-    sweep = _sweep_file(tmp_path, TINY, base="agents: {count: many}\n")
+    sweep = sweep_file(tmp_path, TINY, base="agents: {count: many}\n")
     assert main(["sweep", str(sweep), "--out", str(tmp_path / "out")]) == 2
     assert "agents.count: expected int" in _error_line(capsys)
-    sweep = _sweep_file(tmp_path, TINY)
+    sweep = sweep_file(tmp_path, TINY)
     assert main(["sweep", str(sweep), "--out", str(tmp_path / "o"), "--workers", "0"]) == 2
     assert "--workers" in _error_line(capsys)
     assert main(["sweep", str(sweep), "--out", str(tmp_path / "o"), "--set", "lapz=1"]) == 2
     assert "--set lapz: unknown key" in _error_line(capsys)
-
-
-def test_ray_missing_is_one_line_exit_2(tmp_path, capsys) -> None:
-    try:
-        import ray  # noqa: F401
-
-        pytest.skip("Ray is installed")
-    except ImportError:
-        pass
-    sweep = _sweep_file(tmp_path, TINY)
-    assert main(["sweep", str(sweep), "--out", str(tmp_path / "o"), "--backend", "ray"]) == 2
-    assert "Ray is not installed" in _error_line(capsys)
 
 
 def test_point_names_are_readable_safe_and_distinct() -> None:
@@ -143,7 +87,7 @@ def test_point_names_are_readable_safe_and_distinct() -> None:
 
 def test_set_merges_sections_grid_links_overrides_base_found_beside(tmp_path, monkeypatch) -> None:
     base = "agents: {count: 2, min_gap_m: 15.0, behaviours: {normal: 0.5, slow: 0.5}}\n"
-    sweep = _sweep_file(
+    sweep = sweep_file(
         tmp_path / "exp",
         "base: base.yaml\n"
         "set: {agents: {count: 4, behaviours: {normal: 1.0}}, laps: 0.1}\n"
@@ -184,13 +128,13 @@ def test_a_dying_worker_costs_only_its_point(tmp_path) -> None:
 
 @pytest.mark.slow
 def test_tiny_sweep_rows_columns_and_saved_sweep(reference, capsys) -> None:
-    rows = _rows(reference / "results.csv")
-    assert list(rows[0]) == COLUMNS
-    assert [r["point"] for r in rows] == NAMES
-    assert [(r["agents.count"], r["seed"]) for r in rows] == [
+    got = rows(reference / "results.csv")
+    assert list(got[0]) == COLUMNS
+    assert [r["point"] for r in got] == NAMES
+    assert [(r["agents.count"], r["seed"]) for r in got] == [
         ("2", "0"), ("2", "1"), ("3", "0"), ("3", "1")
     ]  # fmt: skip
-    assert all(r["status"] == "ok" and float(r["laps"]) >= LAPS for r in rows)
+    assert all(r["status"] == "ok" and float(r["laps"]) >= LAPS for r in got)
     for name in NAMES:
         assert (reference / "runs" / name / "metrics.json").is_file()
     assert (reference / "sweep.yaml").is_file() and (reference / "base.yaml").is_file()
@@ -208,7 +152,7 @@ def test_changed_sweep_does_not_reuse_old_points(reference, capsys) -> None:
 
 @pytest.mark.slow
 def test_killed_sweep_resumes_with_only_the_missing_points(reference, tmp_path) -> None:
-    sweep = _sweep_file(tmp_path, TINY)
+    sweep = sweep_file(tmp_path, TINY)
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "cosim.cli", "sweep", str(sweep), "--out", str(out),
            "--workers", "1", "--no-progress"]  # fmt: skip
@@ -228,16 +172,16 @@ def test_killed_sweep_resumes_with_only_the_missing_points(reference, tmp_path) 
     assert f"to_run={len(missing)}" in log[0]
     assert sorted(line.split()[3] for line in log if " point " in line) == missing
     assert not [p for p in (out / "runs").iterdir() if p.name.startswith(".")]  # no leftovers
-    assert _deterministic(out / "results.csv") == _deterministic(reference / "results.csv")
+    assert deterministic(out / "results.csv") == deterministic(reference / "results.csv")
 
 
 @pytest.mark.slow
 def test_a_failing_point_is_recorded_and_the_others_complete(tmp_path, capsys) -> None:
     grid = "grid: {network: [test, /nonexistent.net.xml]}\n"
-    sweep = _sweep_file(tmp_path, "base: base.yaml\n" + grid)
+    sweep = sweep_file(tmp_path, "base: base.yaml\n" + grid)
     out = tmp_path / "out"
     assert main(["sweep", str(sweep), "--out", str(out), "--no-progress"]) == 1
-    ok, bad = _rows(out / "results.csv")
+    ok, bad = rows(out / "results.csv")
     assert (ok["network"], ok["status"]) == ("test", "ok")
     assert (bad["network"], bad["status"]) == ("/nonexistent.net.xml", "failed")
     assert "/nonexistent.net.xml" in bad["error"] and bad["damage_host"] == ""
@@ -249,61 +193,12 @@ def test_a_failing_point_is_recorded_and_the_others_complete(tmp_path, capsys) -
     assert "to_run=1" in _last_invocation(out / "sweep.log")[0]
 
 
-@pytest.mark.slow
-def test_ray_backend_gives_the_same_results(reference, tmp_path) -> None:
-    pytest.importorskip("ray")
-    sweep = _sweep_file(tmp_path, TINY)
-    out = tmp_path / "out"
-    code = main(["sweep", str(sweep), "--out", str(out), "--backend", "ray", "--workers", "2",
-                 "--no-progress"])  # fmt: skip
-    assert code == 0
-    assert _deterministic(out / "results.csv") == _deterministic(reference / "results.csv")
-
-
 def test_results_csv_has_no_nan_or_inf_tokens() -> None:
     from cosim.sweeps.runner import _cell
 
     assert [_cell(v) for v in (float("nan"), float("inf"), 0.1234567, 3, None)] == [
         "", "", "0.123457", "3", ""
     ]  # fmt: skip
-
-
-def _session(sid: int) -> list[str]:
-    """The live (not zombie) processes of session `sid`: pid and state, from /proc."""
-    found = []
-    for entry in Path("/proc").iterdir():
-        try:
-            text = (entry / "stat").read_text()
-        except OSError:
-            continue
-        state, _, _, session = text[text.rindex(")") + 2 :].split()[:4]
-        if int(session) == sid and state != "Z":
-            found.append(f"{entry.name} {state} {text[: text.rindex(')') + 1]}")
-    return found
-
-
-@pytest.mark.slow
-@pytest.mark.skipif(not Path("/proc").is_dir(), reason="finds Ray's processes in /proc")
-def test_a_killed_ray_sweep_leaves_no_ray_process_behind(tmp_path) -> None:
-    """kill -9 of a Ray sweep: Ray's reaper kills its raylet, but its dashboard and runtime-env
-    agents used to live on for ~60 s; the sweep's watchdog kills them at once."""
-    pytest.importorskip("ray")
-    sweep = _sweep_file(tmp_path, TINY)
-    out = tmp_path / "out"
-    cmd = [sys.executable, "-m", "cosim.cli", "sweep", str(sweep), "--out", str(out),
-           "--backend", "ray", "--workers", "1", "--no-progress", "--set", "laps=0.5"]  # fmt: skip
-    proc = subprocess.Popen(cmd, start_new_session=True, stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 120
-    while not list(out.glob("runs/.*.partial-*")):  # a point runs in a Ray worker
-        assert proc.poll() is None and time.monotonic() < deadline, "no point started"
-        time.sleep(0.05)
-    assert len(_session(proc.pid)) > 3  # the sweep, Ray's GCS, raylet, agents, worker
-    proc.kill()
-    proc.wait()
-    deadline = time.monotonic() + 10
-    while _session(proc.pid) and time.monotonic() < deadline:
-        time.sleep(0.1)
-    assert not _session(proc.pid)
 
 
 def faulty_point(data: dict, out_dir: str, cwd: str | None) -> dict:
@@ -332,7 +227,7 @@ def faulty_point(data: dict, out_dir: str, cwd: str | None) -> dict:
 
 @pytest.mark.slow
 def test_sumo_dying_mid_run_fails_that_point_and_the_sweep_goes_on(tmp_path) -> None:
-    sweep = load_sweep(_sweep_file(tmp_path, "base: base.yaml\ngrid: {seed: [0, 1, 2, 3]}\n",
+    sweep = load_sweep(sweep_file(tmp_path, "base: base.yaml\ngrid: {seed: [0, 1, 2, 3]}\n",
                                    BASE.replace(f"laps: {LAPS}", "laps: 0.3")))  # fmt: skip
     jobs = [(p.name, p.data) for p in sweep.points]
     runs = tmp_path / "runs"
