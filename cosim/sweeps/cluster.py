@@ -80,7 +80,7 @@ def ray_results(
                 name, data = queue.popleft()
                 try:
                     inputs = _ship(data, shipped)
-                except ValueError as error:  # a missing file: the point fails, as run_point's
+                except (ValueError, OSError) as error:  # a missing file fails as in run_point
                     yield name, write_failed(runs_dir / name, data, _first_line(error))
                     continue
                 inflight[task.remote(data, inputs, expected, cwd, target)] = (name, data)
@@ -153,7 +153,7 @@ def check_versions(expected: dict[str, str]) -> None:
                 theirs = ray.get(ref)
             except ray.exceptions.RayError as error:
                 raise ConfigError(
-                    f"{node}: cannot tell its cosim and SUMO versions ({_first_line(error)}); "
+                    f"{node}: cannot tell its cosim and SUMO versions ({_raised(error)}); "
                     f"install cosim {expected['cosim']} with SUMO {expected['sumo']} there"
                 ) from None
             if theirs != expected:
@@ -229,8 +229,7 @@ def _why(error: Exception) -> str:
     import ray.exceptions as rx
 
     if isinstance(error, rx.RayTaskError):  # the task itself raised (writing its files)
-        cause = error.cause if isinstance(error.cause, BaseException) else error
-        return f"{type(cause).__name__}: {_first_line(cause)}"
+        return _raised(error)
     for kind, text in (
         (rx.NodeDiedError, "the Ray node running this point died"),
         (rx.OutOfMemoryError, "Ray killed this point's worker: its node ran out of memory"),
@@ -240,6 +239,13 @@ def _why(error: Exception) -> str:
         if isinstance(error, kind):
             return f"{text} ({type(error).__name__})"
     return f"Ray: {type(error).__name__}: {_first_line(error)}"
+
+
+def _raised(error: Exception) -> str:
+    """What a task raised, one line (a RayTaskError's own first line names the task)."""
+    cause = getattr(error, "cause", None)
+    cause = cause if isinstance(cause, BaseException) else error
+    return f"{type(cause).__name__}: {_first_line(cause)}"
 
 
 def _first_line(error: BaseException) -> str:
