@@ -71,6 +71,21 @@ def test_ray_missing_is_one_line_exit_2(tmp_path, capsys) -> None:
     assert "Ray is not installed" in err and len(err.splitlines()) == 1
 
 
+def test_an_address_where_no_cluster_listens_is_one_line_exit_2(tmp_path, capsys) -> None:
+    pytest.importorskip("ray")
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        dead = f"127.0.0.1:{s.getsockname()[1]}"  # nothing listens there once closed
+    sweep = sweep_file(tmp_path, TINY)
+    out = tmp_path / "o"
+    code = main(["sweep", str(sweep), "--out", str(out), "--backend", "ray", "--address", dead])
+    # (with the progress bar on: the error comes before it)
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1, err
+    assert f"--address {dead}: no Ray cluster answers there" in err
+    assert not os.listdir(out / "runs") and not (out / "results.csv").exists()
+
+
 def test_the_version_is_pyproject_s() -> None:
     import cosim
 
@@ -278,7 +293,7 @@ def test_a_cluster_without_a_shared_filesystem(reference, tmp_path) -> None:
         assert ray.get(listdir.remote(str(here))) == []  # a node sees a tmpfs there
         cmd = [sys.executable, "-m", "cosim.cli", "sweep", "sweep.yaml", "--out", "out",
                "--backend", "ray", "--address", cluster.address, "--no-progress"]  # fmt: skip
-        # Another cosim version on the driver: one line, exit 2, no point run.
+        # Another cosim version on the driver: one line, exit 2, nothing run.
         other = "import sys, cosim.paths, cosim.cli; cosim.paths.VERSION = '0.0.1'; " \
                 "sys.exit(cosim.cli.main(sys.argv[1:]))"  # fmt: skip
         proc = subprocess.run([sys.executable, "-c", other, *cmd[3:]], cwd=here,
@@ -287,6 +302,7 @@ def test_a_cluster_without_a_shared_filesystem(reference, tmp_path) -> None:
         assert f"runs cosim {cosim.__version__} with SUMO" in proc.stderr
         assert "the sweep cosim 0.0.1" in proc.stderr
         assert len(proc.stderr.strip().splitlines()) == 1 and not os.listdir(here / "out/runs")
+        assert not (here / "out" / "results.csv").exists()  # checked before anything is written
 
         proc = subprocess.run(cmd, cwd=here, capture_output=True, text=True)
         assert proc.returncode == 0, proc.stderr

@@ -22,6 +22,7 @@ from __future__ import annotations
 import hashlib
 import logging
 import os
+import socket
 import subprocess
 import sys
 import tempfile
@@ -38,6 +39,7 @@ from cosim.paths import staged_inputs
 from cosim.sweeps.backends import Job, Target, run_point, write_failed
 
 PROBE_TIMEOUT_S = 120.0  # a node's first worker process imports Ray, cosim and libsumo
+CONNECT_TIMEOUT_S = 10.0  # for the head to accept a TCP connection (ray.init waits minutes)
 Inputs = dict[tuple[str, str], tuple[str, str, Any]]  # (kind, name) -> digest, file name, ref
 
 
@@ -50,6 +52,83 @@ def check_ray() -> None:
         ) from None
 
 
+class RaySweep:
+    """A sweep's Ray connection, made and checked when created: a cluster that cannot be
+    reached or runs other versions is a ConfigError before anything is written or run.
+    `close()` (or leaving a `with` block) shuts down what it started."""
+
+    def __init__(self, *, workers: int | None, address: str | None) -> None:
+        import ray
+
+        self.workers = workers
+        self.started = not ray.is_initialized()  # else the caller's own connection
+        self.watchdog = _connect(address, workers) if self.started else None
+        try:
+            self.expected = versions()
+            if address or not self.started:
+                check_versions(self.expected)
+        except BaseException:
+            self.close()
+            raise
+
+    def __enter__(self) -> RaySweep:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def close(self) -> None:
+        import ray
+
+        if self.watchdog is not None:
+            self.watchdog.kill()
+            self.watchdog.wait()
+            self.watchdog = None
+        if self.started and ray.is_initialized():
+            ray.shutdown()
+
+    def results(
+        self, jobs: list[Job], runs_dir: Path, target: Target = run_point
+    ) -> Iterator[tuple[str, dict[str, Any]]]:
+        """Run each job as a Ray task in a fresh worker process; yields (name, metrics) as
+        points finish. `workers` caps the points in flight (default: all, Ray queues them)."""
+        import ray
+
+        # max_calls=1: one simulation per process (libsumo); no retries: a crash is the point's.
+        task = ray.remote(max_calls=1, num_cpus=1, max_retries=0)(_point)
+        limit = self.workers or max(len(jobs), 1)
+        queue = deque(jobs)
+        inflight: dict[Any, Job] = {}
+        shipped: dict[Path, tuple[str, Any]] = {}
+        cwd = os.getcwd()
+        try:
+            while queue or inflight:
+                while queue and len(inflight) < limit:
+                    name, data = queue.popleft()
+                    try:
+                        inputs = _ship(data, shipped)
+                    except (ValueError, OSError) as error:  # a missing file, as in run_point
+                        yield name, write_failed(runs_dir / name, data, _first_line(error))
+                        continue
+                    ref = task.remote(data, inputs, self.expected, cwd, target)
+                    inflight[ref] = (name, data)
+                if not inflight:
+                    continue
+                ready, _ = ray.wait(list(inflight), num_returns=1)
+                for ref in ready:
+                    name, data = inflight.pop(ref)
+                    try:
+                        result = ray.get(ref)
+                    except ray.exceptions.RayError as error:
+                        metrics = write_failed(runs_dir / name, data, _why(error), str(error))
+                    else:
+                        metrics = _unpack(result, runs_dir / name)
+                    yield name, metrics
+        finally:
+            for ref in inflight:
+                ray.cancel(ref, force=True)
+
+
 def ray_results(
     jobs: list[Job],
     runs_dir: Path,
@@ -58,52 +137,9 @@ def ray_results(
     address: str | None,
     target: Target = run_point,
 ) -> Iterator[tuple[str, dict[str, Any]]]:
-    """Run each job as a Ray task in a fresh worker process; yields (name, metrics) as points
-    finish. `workers` caps the points in flight (default: all of them, Ray queues them)."""
-    import ray
-
-    started = not ray.is_initialized()  # else the caller's own connection (cosim.sweep)
-    watchdog = _connect(address, workers) if started else None
-    inflight: dict[Any, Job] = {}
-    try:
-        expected = versions()
-        if address or not started:
-            check_versions(expected)
-        # max_calls=1: one simulation per process (libsumo); no retries: a crash is the point's.
-        task = ray.remote(max_calls=1, num_cpus=1, max_retries=0)(_point)
-        limit = workers or max(len(jobs), 1)
-        queue = deque(jobs)
-        shipped: dict[Path, tuple[str, Any]] = {}
-        cwd = os.getcwd()
-        while queue or inflight:
-            while queue and len(inflight) < limit:
-                name, data = queue.popleft()
-                try:
-                    inputs = _ship(data, shipped)
-                except (ValueError, OSError) as error:  # a missing file fails as in run_point
-                    yield name, write_failed(runs_dir / name, data, _first_line(error))
-                    continue
-                inflight[task.remote(data, inputs, expected, cwd, target)] = (name, data)
-            if not inflight:
-                continue
-            ready, _ = ray.wait(list(inflight), num_returns=1)
-            for ref in ready:
-                name, data = inflight.pop(ref)
-                try:
-                    result = ray.get(ref)
-                except ray.exceptions.RayError as error:
-                    metrics = write_failed(runs_dir / name, data, _why(error), str(error))
-                else:
-                    metrics = _unpack(result, runs_dir / name)
-                yield name, metrics
-    finally:
-        for ref in inflight:
-            ray.cancel(ref, force=True)
-        if watchdog is not None:
-            watchdog.kill()
-            watchdog.wait()
-        if started:
-            ray.shutdown()
+    """RaySweep's results, connecting at the first next() and closing at the end."""
+    with RaySweep(workers=workers, address=address) as ray_sweep:
+        yield from ray_sweep.results(jobs, runs_dir, target)
 
 
 def _connect(address: str | None, workers: int | None) -> subprocess.Popen | None:
@@ -112,6 +148,7 @@ def _connect(address: str | None, workers: int | None) -> subprocess.Popen | Non
     import ray
 
     if address:
+        _check_listening(address)
         try:
             ray.init(address=address, log_to_driver=False, logging_level=logging.WARNING)
         except (ConnectionError, RuntimeError, ValueError) as error:
@@ -129,6 +166,20 @@ def _connect(address: str | None, workers: int | None) -> subprocess.Popen | Non
         logging_level=logging.WARNING,  # not "Started a local Ray instance" on every sweep
     )
     return _ray_watchdog()
+
+
+def _check_listening(address: str) -> None:
+    """ConfigError unless something accepts connections at a host:port address (Ray's own
+    forms, auto and ray://..., are left to Ray)."""
+    host, _, port = address.rpartition(":")
+    if "://" in address or not host or not port.isdigit():
+        return
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), CONNECT_TIMEOUT_S).close()
+    except OSError as error:
+        raise ConfigError(
+            f"--address {address}: no Ray cluster answers there ({error.strerror or error})"
+        ) from None
 
 
 def check_versions(expected: dict[str, str]) -> None:

@@ -245,7 +245,7 @@ def run_sweep(
                 )
             check_output(entry, RUN_OUTPUTS)
     runs.mkdir(parents=True, exist_ok=True)
-    with _locked(out_dir):
+    with _locked(out_dir), contextlib.ExitStack() as stack:
         _clean_stale(out_dir)
         metrics: dict[str, dict[str, Any]] = {}
         for point in sweep.points:
@@ -258,15 +258,18 @@ def run_sweep(
             for p in sweep.points
             if p.name not in metrics or (retry_failed and metrics[p.name].get("status") != "ok")
         ]
+        ray_sweep = None
+        if backend == "ray" and todo:  # connected and checked before anything is written
+            ray_sweep = stack.enter_context(cluster.RaySweep(workers=workers, address=address))
         _save_resolved(sweep, out_dir)
         write_results(out_dir / "results.csv", sweep, metrics)
         n = min(workers or default_workers(), max(len(todo), 1))
         _log(out_dir, f"start points={len(sweep.points)} to_run={len(todo)} workers={n} "
                       f"backend={backend}")  # fmt: skip
         jobs = [(p.name, p.data) for p in todo]
-        if backend == "ray":
-            results = cluster.ray_results(jobs, runs, workers=workers, address=address)
-        else:
+        if ray_sweep is not None:
+            results = ray_sweep.results(jobs, runs)
+        else:  # local workers (none at all when nothing is left to run)
             results = backends.local_results(jobs, runs, workers=n)
         bar = tqdm(
             total=len(sweep.points),
