@@ -29,8 +29,8 @@ position onto. Keeping that first part right is what keeps SUMO's Host where the
 - lanes of one edge share a nominal length but not a geometric one, so where an edge mixes a
   straight and a bend one place has lane positions up to 8.7 m apart on neighbouring lanes
   (sumo_nets/test, e2): moving the Host across lanes by the difference of its positions on two
-  lanes is a jump of that much. Before such a step the bridge moves the Host onto the lane
-  SUMO will map it onto, at its previous place there (`_align_host_lane`);
+  lanes is a jump of that much. In such a step the bridge puts the Host on the lane SUMO would
+  map it onto, at its new place there, instead of moving it by moveToXY (`_align_host_lane`);
 - a lane that ends without a connection (a lane drop, an acceleration lane) cannot carry the
   Host past its end: SUMO stops it there ("emergency stop ... no connection to the next edge").
   Near such an end the Host is moved onto the nearest lane that goes on.
@@ -383,8 +383,8 @@ class Bridge:
                 )
                 vehicle.setSpeed(HOST_ID, host_pose.speed_mps)  # what followers react to
                 angle = sumo_angle_from_yaw(host_pose.yaw_rad)
-                self._align_host_lane(fx, fy, host_pose.speed_mps)
-                vehicle.moveToXY(HOST_ID, "", -1, fx, fy, angle, 2, MOVE_MATCH_RADIUS_M)
+                if not self._align_host_lane(fx, fy, host_pose.speed_mps):
+                    vehicle.moveToXY(HOST_ID, "", -1, fx, fy, angle, 2, MOVE_MATCH_RADIUS_M)
                 self._host_front = (fx, fy)
                 self._host_pose = host_pose
             sumo.simulationStep()
@@ -414,15 +414,16 @@ class Bridge:
             )  # fmt: skip
         return shape
 
-    def _align_host_lane(self, fx: float, fy: float, speed_mps: float) -> None:
+    def _align_host_lane(self, fx: float, fy: float, speed_mps: float) -> bool:
         """Before the step: if the Host's new front (fx, fy) lies nearer another lane of the
         edge SUMO has it on (a junction's internal edge too: lanes that part or join there
-        differ in length), or its lane ends within reach without a connection, move it onto
-        that lane (the nearest that goes on, near such an end) at its present place there. The
-        step then moves it along one lane, by what it really drove."""
+        differ in length), or its lane ends within reach without a connection, put it on that
+        lane (the nearest that goes on, near such an end) at the new front's place there, and
+        return True: that step has no moveToXY, which would count the lateral move from the
+        new lane's centre as driven (a 2.5 m "jump" at a lane change in a bend, measured)."""
         here, previous = self._host_here, self._host_front
         if here is None or previous is None:
-            return  # not on a lane yet, or off the network
+            return False  # not on a lane yet, or off the network
         # where the front will be across its lane, from how it moved in the last step (a lane
         # of a junction can run at an angle to the road: 0.4 m a step measured)
         across = abs(self._host_lateral) + abs(self._host_lateral_step)
@@ -430,7 +431,7 @@ class Bridge:
         reach = self._host_lane_pos + 2.0 * speed_mps * self.step_s + self.host.length_m
         near_dead_end = not here.goes_on and reach > here.length_m
         if not (near_side or near_dead_end):
-            return
+            return False
         lane_id = self._host_lane
         edge, _, index = lane_id.rpartition("_")
         lanes = [f"{edge}_{k}" for k in range(self._sumo.edge.getLaneNumber(edge))]
@@ -444,13 +445,14 @@ class Bridge:
         near = self._host_lane_pos
         target = min(lanes, key=lambda ln: self._shape(ln).locate(fx, fy, near)[0])
         if target == lane_id:
-            return
-        _, pos, lateral = self._shape(target).locate(*previous, near)
+            return False
+        _, pos, lateral = self._shape(target).locate(fx, fy, near)
         try:
             self._sumo.vehicle.moveTo(HOST_ID, target, pos)
         except self._refused:
-            return  # a junction lane whose way on is not on the Host's route: SUMO maps it
+            return False  # a junction lane whose way on is not on the Host's route: SUMO maps it
         self._sumo.vehicle.setLateralLanePosition(HOST_ID, lateral)
+        return True
 
     def _reinsert_arrived(self) -> None:
         """On an open route, Agents that reached its end start again upstream."""
