@@ -151,12 +151,16 @@ class Predictor:
             y = self.model(self._input.to(self.device))
         return decode_one(y[0].tolist(), self.indicator_set)
 
-    def predict_batch(self, images_bgr: Sequence[np.ndarray] | np.ndarray) -> dict[str, np.ndarray]:
-        """Several frames → {indicator name: (N,) array}."""
+    def forward(self, images_bgr: Sequence[np.ndarray] | np.ndarray) -> np.ndarray:
+        """Frames → (N, 14) float32 raw network outputs (sigmoid scale)."""
         h, w = self.input_size
         with torch.inference_mode():
             batch = torch.empty((len(images_bgr), h, w, 3), dtype=torch.float32)
             for i, image in enumerate(images_bgr):
                 self._fill(image, batch[i])
             y = self.model(batch.permute(0, 3, 1, 2).to(self.device))
-        return decode(y.float().cpu().numpy(), self.indicator_set)
+        return y.float().cpu().numpy()
+
+    def predict_batch(self, images_bgr: Sequence[np.ndarray] | np.ndarray) -> dict[str, np.ndarray]:
+        """Several frames → {indicator name: (N,) array}."""
+        return decode(self.forward(images_bgr), self.indicator_set)

@@ -26,11 +26,14 @@ from __future__ import annotations
 import functools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import torch
 
 from cosim.sensing.affordance import DIST_CAP_M
+
+if TYPE_CHECKING:  # torch only for the loss: decoding runs without it (cosim.perception.onnx)
+    import torch
 
 NUM_OUTPUTS = 14
 
@@ -138,7 +141,7 @@ def encode(labels: Mapping[str, np.ndarray], set_name: str) -> np.ndarray:
 
 def decode(outputs: np.ndarray | torch.Tensor, set_name: str) -> dict[str, np.ndarray]:
     """Network outputs (..., 14) in (0, 1) → {name: array (...)} in metres/radians."""
-    if isinstance(outputs, torch.Tensor):
+    if hasattr(outputs, "detach"):  # a torch tensor
         outputs = outputs.detach().cpu().numpy()
     y = np.asarray(outputs, dtype=np.float64)
     if y.shape[-1] != NUM_OUTPUTS:
@@ -197,6 +200,8 @@ def masked_weighted_mae(pred: torch.Tensor, target: torch.Tensor, set_name: str)
     slot is off by e the loss is e. With paper5 that is (|e_angle| + 9|e_toMiddle| + |e_D1| +
     |e_D2| + |e_D3|) / 13 per frame.
     """
+    import torch
+
     w = torch.as_tensor(loss_weights(set_name), dtype=pred.dtype, device=pred.device)
     err = (pred - target).abs() * w
     return err.sum() / (pred.shape[0] * w.sum())
