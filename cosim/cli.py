@@ -27,6 +27,7 @@ def _user_errors() -> tuple[type[BaseException], ...]:
     # A module not loaded raised nothing: its errors are caught without importing it (torch).
     for module, name in (
         ("cosim.perception.checkpoint", "CheckpointError"),
+        ("cosim.perception.runtime", "ExportedModelError"),
         ("cosim.perception.training.store", "DatasetError"),
     ):
         if module in sys.modules:
@@ -248,6 +249,13 @@ def cmd_eval(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_export(args: argparse.Namespace) -> int:
+    from cosim.perception.export import export_onnx
+
+    print(export_onnx(args.checkpoint, args.out))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="cosim", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -352,6 +360,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--data", required=True, help="dataset folder (e.g. the test set)")
     p.add_argument("--out", required=True, help="folder for smae.json and smae.md")
     p.set_defaults(func=cmd_eval)
+
+    p = sub.add_parser(
+        "export", help="a checkpoint to ONNX, which runs use without torch (perception.runtime)"
+    )
+    p.add_argument("checkpoint", help="a .pt checkpoint")
+    p.add_argument("--out", help="the .onnx file (default: the checkpoint's path, .onnx)")
+    p.set_defaults(func=cmd_export)
     return parser
 
 

@@ -143,6 +143,17 @@ def test_a_run_without_a_cnn_does_not_load_torch_or_the_builders() -> None:
     assert out.stdout.strip() == "[]"
 
 
+def test_the_cnn_on_opencv_does_not_load_torch() -> None:
+    code = (
+        "import sys, cosim.perception.cnn, cosim.perception.runtime, cosim.perception.targets;"
+        "print('torch' in sys.modules, 'onnx' in sys.modules)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT
+    )
+    assert out.stdout.strip() == "False False"
+
+
 def test_import_cosim_is_light_and_registers_the_environment() -> None:
     code = (
         "import sys, cosim, gymnasium;"

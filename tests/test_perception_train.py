@@ -14,6 +14,7 @@ import cosim.perception.training.train as train_module
 from cosim.perception.checkpoint import load_checkpoint, read_checkpoint, save_checkpoint
 from cosim.perception.models import build_model
 from cosim.perception.predictor import Predictor
+from cosim.perception.runtime import file_sha256, read_exported
 from cosim.perception.targets import decode
 from cosim.perception.training.config import TrainConfig, phase_and_lr
 from cosim.perception.training.evaluate import evaluate
@@ -91,6 +92,8 @@ def test_train_writes_log_checkpoint_and_evaluates(tiny_data: Path, tmp_path: Pa
     assert meta["input_size"] == [30, 40] and meta["manifest"]["count"] == 16
     assert set(meta["smae"]["val"]) >= set(PAPER5_NAMES)
     assert torch.count_nonzero(model.fc.weight) > 0  # fine-tuned away from zero
+    export = read_exported(tmp_path / "run" / "model.onnx")[1]["export"]  # its ONNX export
+    assert export["checkpoint"] == "model.pt" and export["checkpoint_sha256"] == file_sha256(final)
 
     before = final.read_bytes()
     result = evaluate(final, tiny_data, tmp_path / "eval")

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from cosim.config.io import build, load_yaml, param, with_overrides
 from cosim.controller.a1a8 import A1A8Params
@@ -119,7 +119,14 @@ class PerceptionConfig:
     noise: IndicatorNoise = param(
         IndicatorNoise(), "Gaussian std per indicator added to the oracle's (physical units)"
     )
-    checkpoint: str | None = param(None, "the CNN's checkpoint file (kind: cnn)")
+    checkpoint: str | None = param(
+        None, "the CNN's checkpoint (kind: cnn): a .pt file, or its ONNX export (`cosim export`)"
+    )
+    runtime: Literal["opencv", "torch"] = param(
+        "opencv",
+        "what evaluates the CNN: opencv (OpenCV's dnn on the ONNX export; a .pt checkpoint's "
+        "export beside it, else one made in memory) or torch (the .pt checkpoint; loads torch)",
+    )
     rate_hz: float = param(
         15.0,
         "Hz, new indicators this often, held in between (paper: CNN ~15 Hz); at most 1 / step_s",

@@ -80,9 +80,10 @@ def prepare(cfg: RunConfig, reads: str | None = None) -> Scene:
         target = min(cfg.laps * road.length_m, road.length_m - start_s - car.length_m)
     reads = reads or cfg.controller.reads
     if cfg.perception.kind == "cnn":
-        from cosim.perception.cnn import check_compatible  # loads torch: only for a CNN
+        from cosim.perception.cnn import check_compatible  # only for a CNN
 
-        check_compatible(resolve_checkpoint(cfg.perception.checkpoint), reads)
+        checkpoint = resolve_checkpoint(cfg.perception.checkpoint)
+        check_compatible(checkpoint, reads, cfg.perception.runtime)
     else:
         try:
             check_gives(cfg.perception.kind, reads)

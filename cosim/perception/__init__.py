@@ -2,11 +2,15 @@
 
 - seam       Perceived, the Estimator protocol, RateLimited (the loop's perception rate)
 - oracle     ground truth, optionally noisy
-- cnn        CnnEstimator: render the camera, run a checkpoint; check_compatible
-- predictor  a checkpoint made fast at batch 1 (BN and input folding, TorchScript)
+- cnn        CnnEstimator: render the camera, run a checkpoint on perception.runtime;
+             check_compatible
+- runtime    an exported ONNX model (its metadata, OpenCV's dnn module running it): no torch
+- export     a checkpoint to that ONNX file (`cosim export`, and at the end of training)
+- predictor  a checkpoint made fast at batch 1 in torch (BN and input folding, TorchScript)
 - inputs     frame -> model input (resize, normalise); targets: outputs <-> indicators
 - checkpoint save_checkpoint / load_checkpoint; models: the architectures (build_model)
 - training   datasets, the training loop, sMAE evaluation (offline)
 
-The package itself imports nothing, so the oracle path never loads torch.
+The package itself imports nothing, so the oracle path never loads torch, nor a CNN run on
+OpenCV (the default runtime).
 """

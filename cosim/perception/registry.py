@@ -4,7 +4,7 @@
 user's own, `package.module:ClassName` (docs/plugins.md), loaded here into the same kind of
 entry, its keyword parameters coming from `perception.params`. An entry is built with the
 run's perception section, the Road and the run's seed; the CNN's entry imports torch only
-when it is built.
+for perception.runtime torch (cosim.perception.runtime).
 """
 
 from __future__ import annotations
@@ -48,9 +48,9 @@ def resolve_checkpoint(path: str | None) -> Path:
 
 
 def _cnn(section: Any, road: Road, seed: int) -> Estimator:
-    from cosim.perception.cnn import CnnEstimator  # loads torch: only for a CNN
+    from cosim.perception.cnn import CnnEstimator  # loads OpenCV's dnn, or torch
 
-    return CnnEstimator(resolve_checkpoint(section.checkpoint), road)
+    return CnnEstimator(resolve_checkpoint(section.checkpoint), road, section.runtime)
 
 
 ESTIMATORS: dict[str, EstimatorEntry] = {

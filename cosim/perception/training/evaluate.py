@@ -110,7 +110,17 @@ def smae_markdown(
 # folder (train.TRAIN_OUTPUTS).
 EVAL_OUTPUTS = OutputKind(
     "an evaluation",
-    files=("smae.json", "smae.md", "last.pt", "model.pt", "loss.csv", "val.csv", "*.png", "*.svg"),
+    files=(
+        "smae.json",
+        "smae.md",
+        "last.pt",
+        "model.pt",
+        "model.onnx",
+        "loss.csv",
+        "val.csv",
+        "*.png",
+        "*.svg",
+    ),
 )
 
 

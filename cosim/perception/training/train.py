@@ -8,6 +8,7 @@ is a pure function of the iteration count, and the data order is a pure function
 iteration), so a run resumed from its last checkpoint continues exactly as if never stopped.
 
 out_dir gets: last.pt (periodic, with optimizer state), model.pt (final, weights + meta),
+model.onnx (model.pt's export, which runs evaluate without torch: cosim.perception.export),
 loss.csv (one row per log_every_iters iterations: the means over those iterations), val.csv
 (when val_fraction > 0) and loss.png (plot_losses). The recipe and its schedule are
 cosim.perception.training.config, the logs cosim.perception.training.log.
@@ -31,6 +32,7 @@ from tqdm import tqdm
 from cosim.atomic import OutputKind, check_output, claim_output
 from cosim.config.io import ConfigError
 from cosim.perception.checkpoint import model_from_checkpoint, read_checkpoint, save_checkpoint
+from cosim.perception.export import export_onnx
 from cosim.perception.models import build_model, builder_kwargs, last_fc_layers, takes_input_size
 from cosim.perception.targets import Slot, masked_weighted_mae, per_slot_mae, slots
 from cosim.perception.training.config import RUN_CONTROL, TrainConfig, config_to_dict, phase_and_lr
@@ -110,7 +112,8 @@ def _check_resumable(
 # Every file of a training run's folder (and `cosim plot`'s figures): `--out` resumes only such
 # a folder (or a new one).
 TRAIN_OUTPUTS = OutputKind(
-    "a training run", files=("last.pt", "model.pt", "loss.csv", "val.csv", "*.png", "*.svg")
+    "a training run",
+    files=("last.pt", "model.pt", "model.onnx", "loss.csv", "val.csv", "*.png", "*.svg"),
 )
 
 
@@ -367,14 +370,18 @@ def _finish(
     val_set: FrameDataset | None,
     device: torch.device,
 ) -> Path:
-    """model.pt with the validation sMAE, unless an earlier session finished the run."""
+    """model.pt with the validation sMAE and its export model.onnx, unless an earlier session
+    finished the run."""
     if final_path.exists() and run.resumed_at is not None and run.resumed_at >= cfg.total_iters:
+        if not final_path.with_suffix(".onnx").exists():
+            export_onnx(final_path)
         return final_path
     smae_val = None
     if val_set is not None:
         outputs = run_model(run.model, val_set, 64, device)
         smae_val = smae(outputs, val_set.labels, cfg.indicator_set)
     save_checkpoint(final_path, run.model.cpu(), _meta(run, cfg, smae_val))
+    export_onnx(final_path)
     return final_path
 
 
