@@ -2,9 +2,16 @@
 
     python -m benchmarks [--quick] [--json benchmarks/results.json] [--only NAME ...]
 
+The targets are ratios measured in the same run (issue 18): the CNN loop / a bare SUMO step of
+the same scene, the bridge step / bare, and the start-up time of a short run; the summary at
+the end prints them.
+
 Parts (each also runs on its own as `python -m benchmarks.<part>`):
   bridge       bare SUMO stepping vs the bridge step, 0/20/40/80 agents (bridge_bench)
-  closed_loop  bare SUMO vs bridge vs the loop with oracle / with the shipped CNN (one core)
+  closed_loop  bare SUMO vs bridge vs the loop with oracle / with the shipped CNN on each
+               runtime, one core (closed_loop_bench)
+  startup      `cosim run` for 0.5 s of driving without a plot, process start to exit
+               (startup_bench)
   render       camera frames/s vs image size and cars in view, one core (render_bench)
   collect      labelled frames/s of `cosim collect` (sim + render + labels + shards), one core
   train        training iterations/s of each model at its input size, batch 32, one thread
@@ -30,6 +37,7 @@ SHIPPED = ROOT / "models" / "compact.pt"
 
 
 def machine() -> dict:
+    import cv2
     import torch
 
     return {
@@ -37,6 +45,7 @@ def machine() -> dict:
         "cpu": platform.processor() or platform.machine(),
         "cores": os.cpu_count(),
         "torch": torch.__version__,
+        "opencv": cv2.__version__,
         "load_average": os.getloadavg(),
     }
 
@@ -51,7 +60,13 @@ def bench_bridge(quick: bool) -> dict:
 def bench_closed_loop(quick: bool) -> dict:
     from benchmarks.closed_loop_bench import run
 
-    return run(seconds=20 if quick else 60, repeats=1 if quick else 3)
+    return run(seconds=10 if quick else 20, repeats=1 if quick else 5)
+
+
+def bench_startup(quick: bool) -> dict:
+    from benchmarks.startup_bench import run
+
+    return run(repeats=1 if quick else 5)
 
 
 def bench_render(quick: bool) -> dict:
@@ -187,6 +202,7 @@ def bench_sweep(quick: bool) -> dict:
 PARTS = {
     "bridge": bench_bridge,
     "closed_loop": bench_closed_loop,
+    "startup": bench_startup,
     "render": bench_render,
     "collect": bench_collect,
     "train": bench_train,
@@ -195,20 +211,47 @@ PARTS = {
 }
 
 
+def targets(results: dict) -> list[str]:
+    """The issue's targets as measured in this run (those of the parts that ran)."""
+    lines = []
+    loop = (results.get("closed_loop") or {}).get("rows", {})
+    cnn = loop.get("loop, CNN 15 Hz, opencv")
+    if cnn:
+        lines.append(f"CNN loop / bare SUMO: {cnn['cpu_x_bare']:.2f} CPU, "
+                     f"{cnn['wall_x_bare']:.2f} wall (target <= 2.5)")  # fmt: skip
+    for row in (results.get("bridge") or {}).get("rows", []):
+        if row["agents"] == 20:
+            lines.append(f"bridge / bare SUMO, 20 Agents: {row['cpu_ratio']:.2f} CPU, "
+                         f"{row['wall_ratio']:.2f} wall (target <= 1.3)")  # fmt: skip
+    if "bridge step" in loop:
+        lines.append(f"bridge / bare SUMO in the closed-loop part: "
+                     f"{loop['bridge step']['cpu_x_bare']:.2f} CPU")  # fmt: skip
+    start = (results.get("startup") or {}).get("rows", {}).get("A1-A8, CNN, opencv")
+    if start:
+        lines.append(f"start-up, CNN run of 0.5 s: {start['s']:.2f} s (target <= 2.0)")
+    return lines
+
+
 def report(results: dict) -> None:
     print(f"machine: {results['machine']}")
     r = results.get("bridge")
     if r:
-        print("\nbridge step vs bare SUMO (µs per 1/30 s step)")
-        for row in r["rows"]:
-            print(f"  {row['agents']:>3} agents  bare {row['bare_us']:7.1f}  bridge "
-                  f"{row['bridge_us']:7.1f}  ratio {row['ratio']:.2f}")  # fmt: skip
+        from benchmarks.bridge_bench import report as bridge_report
+
+        print()
+        bridge_report(r["rows"])
     r = results.get("closed_loop")
     if r:
         from benchmarks.closed_loop_bench import report as loop_report
 
         print()
         loop_report(r)
+    r = results.get("startup")
+    if r:
+        from benchmarks.startup_bench import report as startup_report
+
+        print()
+        startup_report(r)
     r = results.get("render")
     if r:
         from benchmarks.render_bench import report as render_report
@@ -218,6 +261,11 @@ def report(results: dict) -> None:
     for name in ("collect", "train", "eval", "sweep"):
         if name in results:
             print(f"\n{name}: {json.dumps(results[name], indent=1)}")
+    lines = targets(results)
+    if lines:
+        print("\ntargets, measured in this run:")
+        for line in lines:
+            print(f"  {line}")
 
 
 def main() -> None:

@@ -4,7 +4,9 @@ SUMO stepping of the same scene, measured in one run, for 0, 20, 40 and 80 agent
     python -m benchmarks.bridge_bench [--steps 600] [--repeats 7] [--json out.json]
 
 Blocks of bare steps and bridge steps alternate in one SUMO session, so both see the same
-traffic and the same machine load; every figure is the median over the blocks.
+traffic and the same machine load; every figure is the median over the blocks, the ratio the
+median of each bridge block's to the bare block after it. Costs are wall-clock time and this
+process's CPU time (time.process_time), the better estimate on a busy machine.
 """
 
 from __future__ import annotations
@@ -33,27 +35,44 @@ def measure(agents: int, steps: int, repeats: int, lateral_resolution_m: float) 
         x, y = road.point(s_m, lane_d)
         return HostPose(float(x), float(y), float(road.tangent_yaw(s_m)), speed)
 
-    bare, bridged = [], []
+    bare: dict[str, list[float]] = {"wall": [], "cpu": []}
+    bridged: dict[str, list[float]] = {"wall": [], "cpu": []}
+
+    def block(samples: dict[str, list[float]], fn, items) -> None:
+        t0, c0 = time.perf_counter(), time.process_time()
+        for item in items:
+            fn(item)
+        samples["wall"].append((time.perf_counter() - t0) / steps)
+        samples["cpu"].append((time.process_time() - c0) / steps)
+
     with open_bridge(scene, horizon_s=3600) as bridge:
         bridge.start(pose(s))
         for _ in range(60):  # let the traffic settle
             s += speed * cfg.step_s
             bridge.step(pose(s))
-        poses = []
         for _ in range(repeats):
             poses = [pose(s + speed * cfg.step_s * (k + 1)) for k in range(steps)]
-            t0 = time.perf_counter()
-            for p in poses:
-                bridge.step(p)
-            bridged.append((time.perf_counter() - t0) / steps)
+            block(bridged, bridge.step, poses)
             s += speed * cfg.step_s * steps
-            t0 = time.perf_counter()
-            for _ in range(steps):
-                bridge.bare_step()
-            bare.append((time.perf_counter() - t0) / steps)
+            block(bare, lambda _: bridge.bare_step(), range(steps))
             s += speed * cfg.step_s * steps  # the Host stood still in SUMO: jump it on
-    b, r = statistics.median(bare), statistics.median(bridged)
-    return {"agents": agents, "bare_us": b * 1e6, "bridge_us": r * 1e6, "ratio": r / b}
+    out: dict[str, float] = {"agents": agents}
+    for clock in ("wall", "cpu"):
+        out[f"bare_{clock}_us"] = statistics.median(bare[clock]) * 1e6
+        out[f"bridge_{clock}_us"] = statistics.median(bridged[clock]) * 1e6
+        ratios = [r / b for r, b in zip(bridged[clock], bare[clock])]
+        out[f"{clock}_ratio"] = statistics.median(ratios)
+    return out
+
+
+def report(rows: list[dict]) -> None:
+    print("bridge step vs bare SUMO (µs per 1/30 s step; ratio: median over block pairs)")
+    print(f"{'agents':>8}{'bare':>8}{'bridge':>8}{'ratio':>7}{'CPU bare':>10}{'bridge':>8}"
+          f"{'ratio':>7}")  # fmt: skip
+    for r in rows:
+        print(f"{r['agents']:>8}{r['bare_wall_us']:>8.0f}{r['bridge_wall_us']:>8.0f}"
+              f"{r['wall_ratio']:>7.2f}{r['bare_cpu_us']:>10.0f}{r['bridge_cpu_us']:>8.0f}"
+              f"{r['cpu_ratio']:>7.2f}")  # fmt: skip
 
 
 def main() -> None:
@@ -65,10 +84,7 @@ def main() -> None:
     parser.add_argument("--json")
     args = parser.parse_args()
     rows = [measure(n, args.steps, args.repeats, args.lateral_resolution) for n in args.agents]
-    print(f"{'agents':>6} {'bare SUMO µs':>13} {'bridge µs':>10} {'ratio':>6}")
-    for row in rows:
-        print(f"{row['agents']:>6} {row['bare_us']:>13.1f} {row['bridge_us']:>10.1f} "
-              f"{row['ratio']:>6.2f}")  # fmt: skip
+    report(rows)
     if args.json:
         with open(args.json, "w") as f:
             json.dump(rows, f, indent=2)

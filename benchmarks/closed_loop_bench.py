@@ -1,8 +1,14 @@
-"""The closed loop's speed: bare SUMO stepping of the scene vs the bridge step vs the whole loop
-with oracle perception vs the whole loop with the shipped CNN (perception at 15 Hz, SUMO at
-30 Hz), as per-step cost and as real-time factor, all measured in one run on one core.
+"""The closed loop's speed as ratios to bare SUMO stepping of the same scene, in one run.
 
-    python -m benchmarks.closed_loop_bench [--seconds 60] [--repeats 3] [--json out.json]
+    python -m benchmarks.closed_loop_bench [--seconds 20] [--repeats 5] [--json out.json]
+
+Rows: bare SUMO steps, bridge steps (Host pushed, snapshot, contacts), the whole loop with
+oracle perception, and with the shipped CNN at 15 Hz (SUMO at 30 Hz) on each runtime
+(`perception.runtime`: opencv on its ONNX export, torch on the checkpoint). One repeat runs
+every row once, in an order that alternates between repeats; each row's ratio is taken to the
+bare step of its own repeat, and the median over repeats is reported. Costs are per step, in
+wall-clock time and in this process's CPU time (time.process_time: everything runs on one
+thread, so on a busy machine CPU time is the better estimate of the uncontended cost).
 """
 
 from __future__ import annotations
@@ -10,7 +16,9 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import statistics
+import tempfile
 import time
 from pathlib import Path
 
@@ -21,6 +29,7 @@ from cosim.experiment.scene import initial_car, open_bridge, prepare
 from cosim.paths import REPO_ROOT
 
 SHIPPED = REPO_ROOT / "models" / "compact.pt"
+STEP_S = 1 / 30
 
 
 class NullRecorder:
@@ -28,39 +37,37 @@ class NullRecorder:
 
     def __init__(self) -> None:
         self.steps = 0
-        self.first_s = self.last_s = 0.0
+        self.first = self.last = (0.0, 0.0)
 
     def path(self, name: str) -> Path:
         return Path(os.devnull)
 
     def record(self, snap, truth, car, command) -> None:
         # The first record comes after SUMO has started and the perception is set up.
-        self.last_s = time.perf_counter()
+        self.last = (time.perf_counter(), time.process_time())
         if not self.steps:
-            self.first_s = self.last_s
+            self.first = self.last
         self.steps += 1
 
 
 def loop_cost(overrides: list[str], seconds: float) -> dict:
     """`simulate` for `seconds` of simulated driving: the steady per-step cost (first to last
-    step) and the start-up before the first step (SUMO, the perception's set-up: for the CNN,
-    importing torch, loading and tracing the model)."""
+    step), wall and CPU, and the set-up before the first step (SUMO, the perception)."""
     cfg = config_from_dict({}, [*overrides, f"duration_s={seconds}", "output.plot=false"])
     scene = prepare(cfg)
     recorder = NullRecorder()
     t0 = time.perf_counter()
     simulate(scene, recorder)
-    wall = time.perf_counter() - t0
-    steady = (recorder.last_s - recorder.first_s) / max(recorder.steps - 1, 1)
+    n = max(recorder.steps - 1, 1)
     return {
-        "step_us": steady * 1e6,
-        "startup_s": recorder.first_s - t0,
-        "rtf_whole_run": recorder.steps * cfg.step_s / wall,
+        "wall_us": (recorder.last[0] - recorder.first[0]) / n * 1e6,
+        "cpu_us": (recorder.last[1] - recorder.first[1]) / n * 1e6,
+        "setup_s": recorder.first[0] - t0,
     }
 
 
-def sumo_costs(agents: int, steps: int) -> dict:
-    """Bare SUMO steps and bridge steps (Host pushed, snapshot, contacts) of the same scene."""
+def sumo_costs(agents: int, steps: int) -> dict[str, dict[str, float]]:
+    """Bare SUMO steps and bridge steps of the same scene (wall and CPU µs per step)."""
     cfg = config_from_dict({}, [f"agents.count={agents}"])
     scene = prepare(cfg)
     car = initial_car(scene)
@@ -72,69 +79,99 @@ def sumo_costs(agents: int, steps: int) -> dict:
         x, y = road.point(s_m, d)
         return HostPose(float(x), float(y), float(road.tangent_yaw(s_m)), v)
 
+    def timed(fn, items) -> dict[str, float]:
+        t0, c0 = time.perf_counter(), time.process_time()
+        for item in items:
+            fn(item)
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        return {"wall_us": wall / steps * 1e6, "cpu_us": cpu / steps * 1e6}
+
     with open_bridge(scene, horizon_s=3600) as bridge:
         bridge.start(HostPose(car.x_m, car.y_m, car.yaw_rad, car.ground_speed_mps))
         poses = [pose(s + v * cfg.step_s * (k + 1)) for k in range(steps)]
-        t0 = time.perf_counter()
-        for p in poses:
-            bridge.step(p)
-        bridged = (time.perf_counter() - t0) / steps
-        t0 = time.perf_counter()
-        for _ in range(steps):
-            bridge.bare_step()
-        bare = (time.perf_counter() - t0) / steps
-    return {"bare_us": bare * 1e6, "bridge_us": bridged * 1e6, "step_s": cfg.step_s}
+        bridged = timed(bridge.step, poses)
+        bare = timed(lambda _: bridge.bare_step(), range(steps))
+    return {"bare SUMO": bare, "bridge step": bridged}
+
+
+def exported_shipped(folder: Path) -> Path | None:
+    """The shipped checkpoint with a current ONNX export beside it: models/ when it has one,
+    else a copy in `folder` exported there (so the run neither warns nor exports in memory)."""
+    if not SHIPPED.is_file():
+        return None
+    from cosim.perception.cnn import exported_model
+
+    beside = SHIPPED.with_suffix(".onnx")
+    if beside.is_file():
+        import warnings
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            try:
+                exported_model(SHIPPED)
+                return SHIPPED
+            except UserWarning:
+                pass  # a stale export: make a current one below
+    from cosim.perception.export import export_onnx
+
+    copy = folder / SHIPPED.name
+    shutil.copy(SHIPPED, copy)
+    export_onnx(copy)
+    return copy
 
 
 def run(seconds: float, repeats: int, agents: int = 20) -> dict:
     import torch
 
     torch.set_num_threads(1)  # one core, as the target says
-    rows: dict[str, list[float]] = {}
-    startup: dict[str, list[float]] = {}
-    steps = int(seconds * 30)
-    for _ in range(repeats):
-        sumo = sumo_costs(agents, steps)
-        rows.setdefault("bare SUMO", []).append(sumo["bare_us"])
-        rows.setdefault("bridge step", []).append(sumo["bridge_us"])
+    samples: dict[str, dict[str, list[float]]] = {}
+    setup: dict[str, list[float]] = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        checkpoint = exported_shipped(Path(tmp))
         base = [f"agents.count={agents}", "controller.kind=a1a8"]
         loops = {"loop, oracle": [*base, "perception.kind=oracle"]}
-        if SHIPPED.is_file():
-            loops["loop, CNN 15 Hz"] = [
-                *base,
-                "perception.kind=cnn",
-                f"perception.checkpoint={SHIPPED}",
-            ]
-        for name, overrides in loops.items():
-            cost = loop_cost(overrides, seconds)
-            rows.setdefault(name, []).append(cost["step_us"])
-            startup.setdefault(name, []).append(cost["startup_s"])
-    step_s = 1 / 30
-    out = {}
-    for name, values in rows.items():
-        us = statistics.median(values)
-        out[name] = {"step_us": us, "rtf": step_s / (us * 1e-6), "repeats": len(values)}
-    bare = out["bare SUMO"]["step_us"]
-    for row in out.values():
-        row["x_bare"] = row["step_us"] / bare
-    for name, values in startup.items():
-        out[name]["startup_s"] = statistics.median(values)
-    return {"agents": agents, "seconds": seconds, "rows": out}
+        if checkpoint is not None:
+            cnn = [*base, "perception.kind=cnn", f"perception.checkpoint={checkpoint}"]
+            for runtime in ("opencv", "torch"):
+                loops[f"loop, CNN 15 Hz, {runtime}"] = [*cnn, f"perception.runtime={runtime}"]
+        for r in range(repeats):
+            costs = sumo_costs(agents, int(seconds / STEP_S))
+            names = list(loops) if r % 2 == 0 else list(reversed(loops))
+            for name in names:
+                cost = loop_cost(loops[name], seconds)
+                setup.setdefault(name, []).append(cost.pop("setup_s"))
+                costs[name] = cost
+            bare = costs["bare SUMO"]
+            for name, cost in costs.items():
+                row = samples.setdefault(name, {})
+                for clock in ("wall", "cpu"):
+                    row.setdefault(f"{clock}_us", []).append(cost[f"{clock}_us"])
+                    row.setdefault(f"{clock}_x_bare", []).append(
+                        cost[f"{clock}_us"] / bare[f"{clock}_us"]
+                    )
+    rows = {}
+    for name, row in samples.items():
+        rows[name] = {key: statistics.median(values) for key, values in row.items()}
+        rows[name]["repeats"] = len(row["wall_us"])
+        if name in setup:
+            rows[name]["setup_s"] = statistics.median(setup[name])
+    return {"agents": agents, "seconds": seconds, "rows": rows}
 
 
 def report(result: dict) -> None:
-    print(f"closed loop, {result['agents']} agents, medians of {result['seconds']:g} s runs "
-          "(steady per-step cost; start-up before the first step apart)")  # fmt: skip
-    print(f"{'':<18}{'µs/step':>10}{'× bare':>8}{'× real time':>13}{'start-up s':>12}")
+    print(f"closed loop, {result['agents']} agents, {result['seconds']:g} s runs: medians over "
+          "repeats; × bare: to the bare SUMO step of the same repeat")  # fmt: skip
+    print(f"{'':<26}{'wall µs':>9}{'× bare':>8}{'CPU µs':>9}{'× bare':>8}{'set-up s':>10}")
     for name, r in result["rows"].items():
-        up = f"{r['startup_s']:>12.2f}" if "startup_s" in r else ""
-        print(f"{name:<18}{r['step_us']:>10.0f}{r['x_bare']:>8.2f}{r['rtf']:>13.1f}{up}")
+        up = f"{r['setup_s']:>10.2f}" if "setup_s" in r else ""
+        print(f"{name:<26}{r['wall_us']:>9.0f}{r['wall_x_bare']:>8.2f}"
+              f"{r['cpu_us']:>9.0f}{r['cpu_x_bare']:>8.2f}{up}")  # fmt: skip
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seconds", type=float, default=60.0, help="simulated s per run")
-    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--seconds", type=float, default=20.0, help="simulated s per run")
+    parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--json")
     args = parser.parse_args()
     result = run(args.seconds, args.repeats)
