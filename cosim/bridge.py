@@ -45,6 +45,7 @@ import shutil
 import subprocess
 import tempfile
 from dataclasses import dataclass
+from math import cos, radians, remainder, sin
 from pathlib import Path
 from typing import Literal
 
@@ -57,6 +58,7 @@ from cosim.sim.state import Snapshot, VehicleState, vehicle_state
 from cosim.sim.traffic import AgentPlacement, vehicle_size, vtypes_xml
 
 HOST_ID = "host"
+TAU = math.tau
 # m, moveToXY's search radius for the lane to map the Host onto. SUMO's default of 100 m makes
 # it look at every lane in that radius (measured: 140-165 µs a call); a Host on the road is
 # within ~2 m of a lane centreline, and 5 m costs 75-105 µs on nets with 1 m chords. SUMO
@@ -86,6 +88,10 @@ GUI_VIEW = "View #0"  # sumo-gui's first (only) view
 GUI_ZOOM = 3000.0  # %, about 100 m across the view around the Host
 GUI_HIGHLIGHT = (255, 0, 180, 255)  # RGBA of the circle drawn around the Host
 _libsumo_in_use: list[Bridge] = []  # the session holding this process's libsumo, if any
+VEHICLE_GETTERS = (
+    "getLaneID", "getPosition", "getAngle", "getLanePosition", "getLateralLanePosition",
+    "getSpeed", "getIDList",
+)  # fmt: skip
 
 
 def yaw_from_sumo_angle(angle_deg: float) -> float:
@@ -195,6 +201,7 @@ class Bridge:
         self.gui = gui
         self.gui_delay_ms = gui_delay_ms
         self._sumo = libsumo  # the binding: libsumo, or a TraCI connection to sumo-gui
+        self._get: tuple = ()  # its per-car getters (_vehicle_getters)
         self._errors: tuple[type[BaseException], ...] = SUMO_ERRORS
         # a refused command (not a dead SUMO): libsumo's, and TraCI's once it is the binding
         self._refused: tuple[type[BaseException], ...] = (libsumo.TraCIException,)
@@ -264,6 +271,7 @@ class Bridge:
         if self.lateral_resolution_m > 0:
             args += ["--lateral-resolution", f"{self.lateral_resolution_m:g}"]
         self._connect(args)
+        self._get = _vehicle_getters(self._sumo)
         self._open = True
         try:
             self._insert(host_pose)
@@ -472,43 +480,28 @@ class Bridge:
         return info
 
     def _snapshot(self, collisions: list[tuple[str, str]]) -> Snapshot:
-        vehicle = self._sumo.vehicle
-        road = self.road
+        lane_id_of, position_of, angle_of, lane_pos_of, lateral_of, speed_of, ids = self._get
+        sizes, lanes = self._sizes, self._lanes
         agents: list[VehicleState] = []
         host: VehicleState | None = None
-        for vid in vehicle.getIDList():
-            length, width = self._sizes[vid]
-            lane_id = vehicle.getLaneID(vid)
-            edge, lane_index, ref = self._lane_info(lane_id)
+        for vid in ids():
+            length, width = sizes[vid]
+            lane_id = lane_id_of(vid)
+            edge, lane_index, ref = lanes.get(lane_id) or self._lane_info(lane_id)
             if vid == HOST_ID and self._host_pose is not None:
-                lateral = vehicle.getLateralLanePosition(vid)
-                same = lane_id == self._host_lane
-                self._host_lateral_step = lateral - self._host_lateral if same else 0.0
-                if not same:
-                    self._host_here = self._shape(lane_id) if lane_id else None
-                self._host_lane, self._host_lateral = lane_id, lateral
-                self._host_lane_pos = vehicle.getLanePosition(vid)
-                if lane_index >= 0 and edge != self._host_route_edge and edge in road.edges:
-                    # onto the next edge: the route again runs once ahead from here
-                    vehicle.setRouteID(vid, self._host_route(edge))
-                    self._host_route_edge = edge
-                pose = self._host_pose
-                x, y, yaw, speed = pose.x_m, pose.y_m, pose.yaw_rad, pose.speed_mps
-                s, d = road.project_one(x, y, self._host_s)
-                self._host_s = s
-                host = vehicle_state(vid, x, y, yaw, speed, length, width, edge, lane_index, s, d)
+                host = self._host_state(lane_id, edge, lane_index, length, width)
                 continue
-            fx, fy = vehicle.getPosition(vid)
-            yaw = yaw_from_sumo_angle(vehicle.getAngle(vid))
-            x, y = centre_from_front(fx, fy, yaw, length)
+            fx, fy = position_of(vid)
+            # yaw_from_sumo_angle and centre_from_front, written out: 21 cars a step
+            yaw = remainder(radians(90.0 - angle_of(vid)), TAU)
+            half = 0.5 * length
+            x, y = fx - half * cos(yaw), fy - half * sin(yaw)
             if ref is None:  # a lane off the route: the getters would be wasted
                 s = d = math.nan
             else:  # Road.sumo_to_sd; SUMO's lane position is the front bumper's
-                s, d = ref.to_sd(
-                    vehicle.getLanePosition(vid) - 0.5 * length, vehicle.getLateralLanePosition(vid)
-                )
+                s, d = ref.to_sd(lane_pos_of(vid) - half, lateral_of(vid))
             state = vehicle_state(
-                vid, x, y, yaw, vehicle.getSpeed(vid), length, width, edge, lane_index, s, d
+                vid, x, y, yaw, speed_of(vid), length, width, edge, lane_index, s, d
             )
             if vid == HOST_ID:
                 host = state
@@ -519,9 +512,44 @@ class Bridge:
         contacts = self._tracker.update(t_s, cars, collisions) if len(cars) > 1 else []
         return Snapshot(t_s, self._step, host, tuple(agents), tuple(contacts))
 
+    def _host_state(
+        self, lane_id: str, edge: str, lane_index: int, length: float, width: float
+    ) -> VehicleState:
+        """The Host as its own dynamics have it (the pose pushed), on the lane SUMO has it on;
+        what the next step's lane check needs is kept."""
+        vehicle, road = self._sumo.vehicle, self.road
+        lateral = vehicle.getLateralLanePosition(HOST_ID)
+        same = lane_id == self._host_lane
+        self._host_lateral_step = lateral - self._host_lateral if same else 0.0
+        if not same:
+            self._host_here = self._shape(lane_id) if lane_id else None
+        self._host_lane, self._host_lateral = lane_id, lateral
+        self._host_lane_pos = vehicle.getLanePosition(HOST_ID)
+        if lane_index >= 0 and edge != self._host_route_edge and edge in road.edges:
+            # onto the next edge: the route again runs once ahead from here
+            vehicle.setRouteID(HOST_ID, self._host_route(edge))
+            self._host_route_edge = edge
+        pose = self._host_pose
+        x, y, yaw, speed = pose.x_m, pose.y_m, pose.yaw_rad, pose.speed_mps
+        s, d = road.project_one(x, y, self._host_s)
+        self._host_s = s
+        return vehicle_state(HOST_ID, x, y, yaw, speed, length, width, edge, lane_index, s, d)
+
     def bare_step(self) -> None:
         """One SUMO step and nothing else: the physical floor the benchmarks compare with."""
         self._sumo.simulationStep()
+
+
+def _vehicle_getters(sumo) -> tuple:
+    """The snapshot's per-car getters of a binding, in _snapshot's order. For libsumo its C
+    functions themselves: each of libsumo's Python methods only forwards to one, and the
+    forwarding is ~20 % of a getter's cost (126 calls a step with 20 Agents)."""
+    names = VEHICLE_GETTERS
+    if sumo is libsumo:
+        direct = [getattr(getattr(libsumo, "_libsumo", None), f"vehicle_{n}", None) for n in names]
+        if all(direct):
+            return tuple(direct)
+    return tuple(getattr(sumo.vehicle, name) for name in names)
 
 
 def _reason(error: BaseException) -> str:

@@ -16,5 +16,5 @@ def test_fast_constructor_builds_the_same_frozen_vehicle_state() -> None:
     assert dataclasses.astuple(fast) == VALUES
     with pytest.raises(dataclasses.FrozenInstanceError):
         fast.x_m = 0.0  # type: ignore[misc]
-    with pytest.raises(ValueError):
+    with pytest.raises(TypeError):
         vehicle_state(*VALUES[:-1])  # every field is required

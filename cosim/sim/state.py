@@ -31,20 +31,53 @@ class VehicleState:
     d_m: float
 
 
-_SLOT_SETTERS = tuple(VehicleState.__dict__[f].__set__ for f in VehicleState.__match_args__)
+(
+    _SET_ID,
+    _SET_X,
+    _SET_Y,
+    _SET_YAW,
+    _SET_SPEED,
+    _SET_LENGTH,
+    _SET_WIDTH,
+    _SET_EDGE,
+    _SET_LANE,
+    _SET_S,
+    _SET_D,
+) = (VehicleState.__dict__[f].__set__ for f in VehicleState.__match_args__)
 _new_object = object.__new__
 
 
-def vehicle_state(*values) -> VehicleState:
-    """VehicleState(*values) (all eleven fields, in order) for the bridge's per-step loop.
+def vehicle_state(
+    vid: str,
+    x_m: float,
+    y_m: float,
+    yaw_rad: float,
+    speed_mps: float,
+    length_m: float,
+    width_m: float,
+    edge: str,
+    lane_index: int,
+    s_m: float,
+    d_m: float,
+) -> VehicleState:
+    """VehicleState(...) (all eleven fields, in order) for the bridge's per-step loop.
 
     A frozen dataclass's __init__ sets each field through object.__setattr__ (3.6 µs for
-    eleven fields, 75 µs per step for 21 cars); writing the slots directly takes 1.0 µs. The
-    result is an ordinary, still frozen VehicleState.
+    eleven fields, 75 µs per step for 21 cars); writing the slots directly takes 1.0 µs, 0.6
+    without a loop over them. The result is an ordinary, still frozen VehicleState.
     """
     state = _new_object(VehicleState)
-    for set_field, value in zip(_SLOT_SETTERS, values, strict=True):
-        set_field(state, value)
+    _SET_ID(state, vid)
+    _SET_X(state, x_m)
+    _SET_Y(state, y_m)
+    _SET_YAW(state, yaw_rad)
+    _SET_SPEED(state, speed_mps)
+    _SET_LENGTH(state, length_m)
+    _SET_WIDTH(state, width_m)
+    _SET_EDGE(state, edge)
+    _SET_LANE(state, lane_index)
+    _SET_S(state, s_m)
+    _SET_D(state, d_m)
     return state
 
 
