@@ -5,8 +5,10 @@
 Rows: bare SUMO steps, bridge steps (Host pushed, snapshot, contacts), the whole loop with
 oracle perception, and with the shipped CNN at 15 Hz (SUMO at 30 Hz) on each runtime
 (`perception.runtime`: opencv on its ONNX export, torch on the checkpoint). One repeat runs
-every row once, in an order that alternates between repeats; each row's ratio is taken to the
-bare step of its own repeat, and the median over repeats is reported. Costs are per step, in
+every row once, in an order that alternates between repeats, each right after a block of bare
+steps of the same scene: a row's ratio is to that block (the bridge's to the bare steps of its
+own session), and the median over repeats is reported. On a busy machine the speed of a core
+moves by 2x within a minute, so only such adjacent blocks compare. Costs are per step, in
 wall-clock time and in this process's CPU time (time.process_time: everything runs on one
 thread, so on a busy machine CPU time is the better estimate of the uncontended cost).
 """
@@ -35,7 +37,8 @@ STEP_S = 1 / 30
 class NullRecorder:
     """Records nothing but the time of each step: the loop's own cost, without output."""
 
-    def __init__(self) -> None:
+    def __init__(self, duration_s: float) -> None:
+        self.duration_s = duration_s
         self.steps = 0
         self.first = self.last = (0.0, 0.0)
 
@@ -43,10 +46,12 @@ class NullRecorder:
         return Path(os.devnull)
 
     def record(self, snap, truth, car, command) -> None:
-        # The first record comes after SUMO has started and the perception is set up.
-        self.last = (time.perf_counter(), time.process_time())
+        # The first record comes after SUMO has started and the perception is set up; the
+        # CPU clock is read only then and at the last step (a read costs ~1.5 µs).
         if not self.steps:
-            self.first = self.last
+            self.first = (time.perf_counter(), time.process_time())
+        elif snap.t_s >= self.duration_s - 1e-9:
+            self.last = (time.perf_counter(), time.process_time())
         self.steps += 1
 
 
@@ -55,7 +60,7 @@ def loop_cost(overrides: list[str], seconds: float) -> dict:
     step), wall and CPU, and the set-up before the first step (SUMO, the perception)."""
     cfg = config_from_dict({}, [*overrides, f"duration_s={seconds}", "output.plot=false"])
     scene = prepare(cfg)
-    recorder = NullRecorder()
+    recorder = NullRecorder(seconds)
     t0 = time.perf_counter()
     simulate(scene, recorder)
     n = max(recorder.steps - 1, 1)
@@ -66,8 +71,9 @@ def loop_cost(overrides: list[str], seconds: float) -> dict:
     }
 
 
-def sumo_costs(agents: int, steps: int) -> dict[str, dict[str, float]]:
-    """Bare SUMO steps and bridge steps of the same scene (wall and CPU µs per step)."""
+def sumo_costs(agents: int, steps: int, bridged: bool = True) -> dict[str, dict[str, float]]:
+    """Bare SUMO steps, after bridge steps of the same session when `bridged` (wall and CPU
+    µs per step). The scene's traffic settles for 30 steps first."""
     cfg = config_from_dict({}, [f"agents.count={agents}"])
     scene = prepare(cfg)
     car = initial_car(scene)
@@ -86,12 +92,16 @@ def sumo_costs(agents: int, steps: int) -> dict[str, dict[str, float]]:
         wall, cpu = time.perf_counter() - t0, time.process_time() - c0
         return {"wall_us": wall / steps * 1e6, "cpu_us": cpu / steps * 1e6}
 
+    out = {}
     with open_bridge(scene, horizon_s=3600) as bridge:
         bridge.start(HostPose(car.x_m, car.y_m, car.yaw_rad, car.ground_speed_mps))
-        poses = [pose(s + v * cfg.step_s * (k + 1)) for k in range(steps)]
-        bridged = timed(bridge.step, poses)
-        bare = timed(lambda _: bridge.bare_step(), range(steps))
-    return {"bare SUMO": bare, "bridge step": bridged}
+        for _ in range(30):
+            bridge.bare_step()
+        if bridged:
+            poses = [pose(s + v * cfg.step_s * (k + 1)) for k in range(steps)]
+            out["bridge step"] = timed(bridge.step, poses)
+        out["bare SUMO"] = timed(lambda _: bridge.bare_step(), range(steps))
+    return out
 
 
 def exported_shipped(folder: Path) -> Path | None:
@@ -134,21 +144,23 @@ def run(seconds: float, repeats: int, agents: int = 20) -> dict:
             cnn = [*base, "perception.kind=cnn", f"perception.checkpoint={checkpoint}"]
             for runtime in ("opencv", "torch"):
                 loops[f"loop, CNN 15 Hz, {runtime}"] = [*cnn, f"perception.runtime={runtime}"]
+        steps = int(min(seconds, 10.0) / STEP_S)
         for r in range(repeats):
-            costs = sumo_costs(agents, int(seconds / STEP_S))
+            costs = sumo_costs(agents, steps)
             names = list(loops) if r % 2 == 0 else list(reversed(loops))
+            ratios = {"bare SUMO": costs["bare SUMO"], "bridge step": costs["bridge step"]}
+            bares = {"bridge step": costs["bare SUMO"], "bare SUMO": costs["bare SUMO"]}
             for name in names:
+                bares[name] = sumo_costs(agents, steps, bridged=False)["bare SUMO"]
                 cost = loop_cost(loops[name], seconds)
                 setup.setdefault(name, []).append(cost.pop("setup_s"))
-                costs[name] = cost
-            bare = costs["bare SUMO"]
-            for name, cost in costs.items():
+                ratios[name] = cost
+            for name, cost in ratios.items():
                 row = samples.setdefault(name, {})
                 for clock in ("wall", "cpu"):
-                    row.setdefault(f"{clock}_us", []).append(cost[f"{clock}_us"])
-                    row.setdefault(f"{clock}_x_bare", []).append(
-                        cost[f"{clock}_us"] / bare[f"{clock}_us"]
-                    )
+                    key = f"{clock}_us"
+                    row.setdefault(key, []).append(cost[key])
+                    row.setdefault(f"{clock}_x_bare", []).append(cost[key] / bares[name][key])
     rows = {}
     for name, row in samples.items():
         rows[name] = {key: statistics.median(values) for key, values in row.items()}
@@ -160,7 +172,7 @@ def run(seconds: float, repeats: int, agents: int = 20) -> dict:
 
 def report(result: dict) -> None:
     print(f"closed loop, {result['agents']} agents, {result['seconds']:g} s runs: medians over "
-          "repeats; × bare: to the bare SUMO step of the same repeat")  # fmt: skip
+          "repeats; × bare: to the bare SUMO block just before")  # fmt: skip
     print(f"{'':<26}{'wall µs':>9}{'× bare':>8}{'CPU µs':>9}{'× bare':>8}{'set-up s':>10}")
     for name, r in result["rows"].items():
         up = f"{r['setup_s']:>10.2f}" if "setup_s" in r else ""
