@@ -143,15 +143,20 @@ def test_a_run_without_a_cnn_does_not_load_torch_or_the_builders() -> None:
     assert out.stdout.strip() == "[]"
 
 
-def test_the_cnn_on_opencv_does_not_load_torch() -> None:
+def test_a_run_loads_no_torch_onnx_matplotlib_or_ray_until_it_needs_them() -> None:
+    """The CNN on OpenCV needs neither torch nor onnx; a plot loads matplotlib, --backend ray
+    ray (start-up: `import torch` alone took 2-3 s of a 0.5 s run's 6.8)."""
     code = (
-        "import sys, cosim.perception.cnn, cosim.perception.runtime, cosim.perception.targets;"
-        "print('torch' in sys.modules, 'onnx' in sys.modules)"
+        "import sys, cosim.cli, cosim.experiment.loop, cosim.experiment.recording,"
+        " cosim.perception.cnn, cosim.perception.runtime, cosim.perception.targets,"
+        " cosim.sweeps.runner, cosim.sweeps.backends;"
+        "print(sorted({m.split('.')[0] for m in sys.modules} & "
+        "{'torch', 'onnx', 'matplotlib', 'ray'}))"
     )
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT
     )
-    assert out.stdout.strip() == "False False"
+    assert out.stdout.strip() == "[]"
 
 
 def test_import_cosim_is_light_and_registers_the_environment() -> None:
