@@ -1,5 +1,5 @@
-# The any-highway five-indicator CNN, round 1 (DAgger): round 0's model trained on for 12k +
-# 2k iterations on rounds 0 and 1 together (collect_highways.yaml and
+# The any-highway five-indicator CNN, round 1 (DAgger): round 0's model trained on for 20k +
+# 3k iterations on rounds 0 and 1 together (collect_highways.yaml and
 # collect_highways_dagger.yaml), the learning rate where round 0's schedule ended.
 #   cosim train experiments/train_highways_r1.yaml --out runs/train_hw1
 data: [data/hw0a, data/hw0b, data/hw1a, data/hw1b]
@@ -10,8 +10,8 @@ init_from: runs/train_hw0/model.pt
 lr: 5.0e-4
 lr_gamma: 0.85
 lr_step_iters: 2000
-iters_scratch: 12000
-iters_finetune: 2000
+iters_scratch: 20000
+iters_finetune: 3000
 val_fraction: 0.03
 val_every_iters: 2000
 checkpoint_every_iters: 1000
