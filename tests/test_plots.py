@@ -135,3 +135,32 @@ def test_loss_csv_curves(tmp_path) -> None:
             writer.writerow([10 * i, phase, 1 / i, 1.1 / i, 0.5 / i, 0.9 / i, 0.01, i])
     assert main(["plot", str(path)]) == 0
     assert _is_png(tmp_path / "loss.png")
+
+
+def test_a_run_finished_by_its_end_reason(tmp_path) -> None:
+    """An open route ends at its end (route_end) a hair short of 1.0 'laps'; it finished. A run
+    that left the road did not, however far it got; without end_reason the laps decide."""
+    from cosim.plots.results import LAPS_COMPLETED, read_table
+
+    path = tmp_path / "results.csv"
+    rows = [
+        ("open", "ok", "0.9991", "route_end"),
+        ("loop", "ok", "1.00004", "laps"),
+        ("loop", "ok", "0.99", "left_road"),
+        ("loop", "ok", "0.4", "timeout"),
+    ]
+    with open(path, "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["network", "seed", "status", "laps", "end_reason", "point", "error"])
+        for i, (net, status, laps, end) in enumerate(rows):
+            writer.writerow([net, i, status, laps, end, f"p{i}", ""])
+    table = read_table(path)
+    assert table.has(LAPS_COMPLETED)
+    assert [table.value(r, LAPS_COMPLETED) for r in table.ok] == [1.0, 1.0, 0.0, 0.0]
+    (tmp_path / "base.yaml").write_text("laps: 1\n")
+    old = tmp_path / "old.csv"
+    old.write_text(
+        "network,seed,status,laps,point,error\nloop,0,ok,0.9991,p0,\nloop,1,ok,1.0,p1,\n"
+    )
+    table = read_table(old)
+    assert [table.value(r, LAPS_COMPLETED) for r in table.ok] == [0.0, 1.0]

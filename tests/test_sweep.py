@@ -20,7 +20,7 @@ from cosim.sweeps.spec import NAME_MAX, load_sweep, point_name
 
 COLUMNS = [
     "agents.count", "seed", "status", "collisions_total", "collisions_host", "damage_host",
-    "damage_agents", "laps", "mean_speed_kmh", "wall_time_s", "sumo_warnings_host",
+    "damage_agents", "laps", "end_reason", "mean_speed_kmh", "wall_time_s", "sumo_warnings_host",
     "dmae_angle", "dmae_to_middle", "dmae_d1", "dmae_d2", "dmae_d3", "point", "error",
 ]  # fmt: skip
 

@@ -24,6 +24,7 @@ from cosim.sensing.affordance import PAPER5_NAMES
 
 SEED = "seed"
 MAX_SERIES = 4  # more series than this in one panel: small multiples
+FINISHED = ("laps", "route_end")  # the end reasons of a run that drove all it had to
 LAPS_COMPLETED = "laps_completed"  # derived: the fraction of runs that drove all their laps
 DAMAGE = ("damage_host", "damage_agents", LAPS_COMPLETED, "mean_speed_kmh")
 CONTACTS = ("collisions_host", "collisions_total")
@@ -48,12 +49,16 @@ class Table:
 
     def has(self, metric: str) -> bool:
         if metric == LAPS_COMPLETED:
+            if "end_reason" in self.header:
+                return True
             return self.has("laps") and (self.laps_target is not None or "laps" in self.grid)
         stand_in = DMAE_STAND_IN.get(metric)
         return self.column(metric) in self.header or (stand_in or "") in self.header
 
     def value(self, row: dict[str, str], metric: str) -> float | None:
         if metric == LAPS_COMPLETED:
+            if row.get("end_reason"):  # a run that drove its laps, or an open route to its end
+                return float(row["end_reason"] in FINISHED)
             driven = number(row.get(self.column("laps"), ""))
             target = number(row["laps"]) if "laps" in self.grid else self.laps_target
             if driven is None or target is None:

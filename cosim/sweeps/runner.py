@@ -54,6 +54,7 @@ METRIC_COLUMNS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("damage_host", ("damage", "host")),
     ("damage_agents", ("damage", "agents")),
     ("laps", ("laps",)),
+    ("end_reason", ("end_reason",)),  # laps / route_end (finished), left_road, timeout, ...
     ("mean_speed_kmh", ("mean_speed_kmh",)),
     ("wall_time_s", ("wall_time_s",)),
     ("sumo_warnings_host", ("sumo_warnings", "host")),  # SUMO's Host not where the Host is
