@@ -13,8 +13,10 @@ from __future__ import annotations
 import importlib
 import inspect
 import re
-from collections.abc import Iterable, Mapping
-from typing import Any
+from collections.abc import Callable, Iterable, Mapping
+from typing import Any, TypeVar
+
+Entry = TypeVar("Entry")
 
 _PATH = re.compile(r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*:[A-Za-z_]\w*(\.[A-Za-z_]\w*)*$")
 
@@ -22,6 +24,24 @@ _PATH = re.compile(r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*:[A-Za-z_]\w*(\.[A-Za-z_]\w*)
 def is_import_path(kind: str) -> bool:
     """`package.module:Name` (the class may be nested: `module:Outer.Inner`)."""
     return ":" in kind
+
+
+def entry_of(kind: str, builtins: Mapping[str, Entry], plugin: Callable[[str], Entry]) -> Entry:
+    """The registry entry of a built-in name, or `plugin(kind)` for a `package.module:Name`;
+    ValueError (one line) for anything else."""
+    entry = builtins.get(kind)
+    if entry is not None:
+        return entry
+    if not is_import_path(kind):
+        names = ", ".join(repr(k) for k in builtins)
+        raise ValueError(f"expected one of {names} or package.module:ClassName, got {kind!r}")
+    return plugin(kind)
+
+
+def summary_of(cls: type, path: str) -> str:
+    """A plugin's one-line description: its docstring's first line, else its path."""
+    doc = (cls.__doc__ or "").strip().splitlines()
+    return doc[0] if doc else path
 
 
 def load_class(path: str, protocol: str, methods: Iterable[str]) -> type:
@@ -90,6 +110,13 @@ def check_keywords(
         takes = f" (it takes: {', '.join(wanted)})" if wanted else " (it takes none)"
         raise ValueError(f"{cls.__name__}: {error}{takes}") from None
     return accepts
+
+
+def instantiate(cls: type, params: Mapping[str, Any], supplied: Mapping[str, Any]) -> Any:
+    """`cls(**params)`, plus those of the `supplied` keywords (cosim's own: seed, road) that its
+    constructor takes; ValueError (one line) as `check_keywords`."""
+    accepts = check_keywords(cls, params, supplied)
+    return cls(**params, **{name: value for name, value in supplied.items() if accepts[name]})
 
 
 def _one_line(error: BaseException) -> str:

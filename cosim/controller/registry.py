@@ -14,7 +14,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any, Literal
 
-from cosim.config.plugins import check_keywords, is_import_path, load_class
+from cosim.config.plugins import check_keywords, entry_of, instantiate, load_class, summary_of
 from cosim.controller.a1a8 import A1A8, A1A8Params
 from cosim.controller.autopilot import Autopilot, AutopilotParams
 from cosim.controller.base import Driver
@@ -55,13 +55,7 @@ DriverKind = Literal[tuple(DRIVERS)]  # the built-in names (a collection's drive
 def driver_entry(kind: str) -> DriverEntry:
     """The entry of a built-in name or of a `package.module:ClassName`; ValueError (one line)
     for an unknown name, a class that cannot be loaded or does not implement the protocol."""
-    entry = DRIVERS.get(kind)
-    if entry is not None:
-        return entry
-    if not is_import_path(kind):
-        names = ", ".join(repr(k) for k in DRIVERS)
-        raise ValueError(f"expected one of {names} or package.module:ClassName, got {kind!r}")
-    return _plugin(kind)
+    return entry_of(kind, DRIVERS, _plugin)
 
 
 @functools.cache
@@ -72,11 +66,9 @@ def _plugin(path: str) -> DriverEntry:
         raise ValueError(f"{path}: reads = {reads!r}: expected one of {', '.join(READS)}")
 
     def build(params: Mapping[str, Any], seed: int) -> Driver:
-        accepts = check_keywords(cls, params, ("seed",))
-        return cls(**params, **({"seed": seed} if accepts["seed"] else {}))
+        return instantiate(cls, params, {"seed": seed})
 
-    doc = (cls.__doc__ or "").strip().splitlines()
-    return DriverEntry(build, dict, reads, doc[0] if doc else path)
+    return DriverEntry(build, dict, reads, summary_of(cls, path))
 
 
 def check_driver_params(kind: str, params: Mapping[str, Any]) -> None:

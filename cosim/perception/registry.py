@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from cosim.config.io import ConfigError
-from cosim.config.plugins import check_keywords, is_import_path, load_class
+from cosim.config.plugins import check_keywords, entry_of, instantiate, load_class, summary_of
 from cosim.paths import REPO_ROOT, staged
 from cosim.perception.oracle import OracleEstimator
 from cosim.perception.seam import Estimator
@@ -71,13 +71,7 @@ ESTIMATORS: dict[str, EstimatorEntry] = {
 def estimator_entry(kind: str) -> EstimatorEntry:
     """The entry of a built-in name or of a `package.module:ClassName`; ValueError (one line)
     for an unknown name, a class that cannot be loaded or does not implement the protocol."""
-    entry = ESTIMATORS.get(kind)
-    if entry is not None:
-        return entry
-    if not is_import_path(kind):
-        names = ", ".join(repr(k) for k in ESTIMATORS)
-        raise ValueError(f"expected one of {names} or package.module:ClassName, got {kind!r}")
-    return _plugin(kind)
+    return entry_of(kind, ESTIMATORS, _plugin)
 
 
 @functools.cache
@@ -90,13 +84,9 @@ def _plugin(path: str) -> EstimatorEntry:
         )
 
     def build(section: Any, road: Road, seed: int) -> Estimator:
-        params: Mapping[str, Any] = section.params
-        accepts = check_keywords(cls, params, SUPPLIED)
-        supplied = {"road": road, "seed": seed}
-        return cls(**params, **{k: v for k, v in supplied.items() if accepts[k]})
+        return instantiate(cls, section.params, {"road": road, "seed": seed})
 
-    doc = (cls.__doc__ or "").strip().splitlines()
-    return EstimatorEntry(build, gives, doc[0] if doc else path)
+    return EstimatorEntry(build, gives, summary_of(cls, path))
 
 
 def check_estimator_params(kind: str, params: Mapping[str, Any]) -> None:
