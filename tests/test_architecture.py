@@ -126,6 +126,14 @@ def test_no_import_cycle() -> None:
             visit(module, [module])
 
 
+def _printed_by(code: str) -> str:
+    """What a fresh interpreter prints running `code` (a clean sys.modules)."""
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT
+    )
+    return out.stdout.strip()
+
+
 def test_at_most_ten_modules_at_the_top_level() -> None:
     top = sorted(p.name for p in PACKAGE.glob("*.py"))
     assert len(top) <= 10, top
@@ -137,10 +145,7 @@ def test_a_run_without_a_cnn_does_not_load_torch_or_the_builders() -> None:
         "print(sorted(m for m in sys.modules if m == 'torch' or m.startswith('cosim.nets')"
         " or m.startswith('cosim.perception.training')))"
     )
-    out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT
-    )
-    assert out.stdout.strip() == "[]"
+    assert _printed_by(code) == "[]"
 
 
 def test_a_run_loads_no_torch_onnx_matplotlib_or_ray_until_it_needs_them() -> None:
@@ -153,10 +158,7 @@ def test_a_run_loads_no_torch_onnx_matplotlib_or_ray_until_it_needs_them() -> No
         "print(sorted({m.split('.')[0] for m in sys.modules} & "
         "{'torch', 'onnx', 'matplotlib', 'ray'}))"
     )
-    out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT
-    )
-    assert out.stdout.strip() == "[]"
+    assert _printed_by(code) == "[]"
 
 
 def test_import_cosim_is_light_and_registers_the_environment() -> None:
@@ -166,10 +168,7 @@ def test_import_cosim_is_light_and_registers_the_environment() -> None:
         " if m.split('.')[0] in ('torch', 'libsumo', 'traci', 'matplotlib', 'cv2')"
         " or (m.startswith('cosim.') and m != 'cosim')))"
     )
-    out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT
-    )
-    assert out.stdout.strip() == "True []"
+    assert _printed_by(code) == "True []"
 
 
 def test_the_public_api() -> None:
