@@ -451,10 +451,11 @@ class Bridge:
             side = k + (1 if heading > 0 else -1)  # lateral + left: the higher index
             lanes = [lane_id] + ([lanes[side]] if 0 <= side < len(lanes) else [])
         near = self._host_lane_pos
-        target = min(lanes, key=lambda ln: self._shape(ln).locate(fx, fy, near)[0])
+        located = {ln: self._shape(ln).locate(fx, fy, near) for ln in lanes}
+        target = min(lanes, key=lambda ln: located[ln][0])
         if target == lane_id:
             return False
-        _, pos, lateral = self._shape(target).locate(fx, fy, near)
+        _, pos, lateral = located[target]
         try:
             self._sumo.vehicle.moveTo(HOST_ID, target, pos)
         except self._refused:
