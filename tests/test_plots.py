@@ -154,10 +154,10 @@ def test_a_run_finished_by_its_end_reason(tmp_path) -> None:
         writer.writerow(["network", "seed", "status", "laps", "end_reason", "point", "error"])
         for i, (net, status, laps, end) in enumerate(rows):
             writer.writerow([net, i, status, laps, end, f"p{i}", ""])
+    (tmp_path / "base.yaml").write_text("laps: 1\n")
     table = read_table(path)
     assert table.has(LAPS_COMPLETED)
     assert [table.value(r, LAPS_COMPLETED) for r in table.ok] == [1.0, 1.0, 0.0, 0.0]
-    (tmp_path / "base.yaml").write_text("laps: 1\n")
     old = tmp_path / "old.csv"
     old.write_text(
         "network,seed,status,laps,point,error\nloop,0,ok,0.9991,p0,\nloop,1,ok,1.0,p1,\n"

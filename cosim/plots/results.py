@@ -48,9 +48,7 @@ class Table:
         return f"{metric}_done" if metric in self.grid else metric
 
     def has(self, metric: str) -> bool:
-        if metric == LAPS_COMPLETED:
-            if "end_reason" in self.header:
-                return True
+        if metric == LAPS_COMPLETED:  # only where the laps to drive are known (not timed runs)
             return self.has("laps") and (self.laps_target is not None or "laps" in self.grid)
         stand_in = DMAE_STAND_IN.get(metric)
         return self.column(metric) in self.header or (stand_in or "") in self.header

@@ -146,10 +146,8 @@ def caption(table: Table, layout: Layout, metrics: Sequence[str], spread: str) -
         parts.append(f"{mark}: the mean of {runs}" + (f"; {what}" if what else ""))
     if LAPS_COMPLETED in metrics:
         laps = table.laps_target
-        if "laps" in table.grid or laps is None:
-            target = "their laps (or their open route to its end)"
-        else:
-            target = f"{laps:g} lap{'' if laps == 1 else 's'} (or their open route to its end)"
+        target = "their laps" if "laps" in table.grid else f"{laps:g} lap{'' if laps == 1 else 's'}"
+        target += " (or their open route to its end)"
         counts = " (finished/n above each bar)" if bars else ""
         parts.append(f"laps completed: the fraction of runs that drove {target}{counts}")
     if any(m.startswith("dmae_d") for m in metrics) and "dmae_dist_ll" in table.header:
