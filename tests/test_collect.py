@@ -126,7 +126,7 @@ def test_agent_view_makes_the_agent_the_host_and_the_host_traffic(ellipse_road) 
     assert [a.id for a in viewpoints(snap, ellipse_road, 5)] == ["a0", "a3", "a1"]
     assert [a.id for a in viewpoints(snap, ellipse_road, 1)] == ["a0"]
     assert viewpoints(snap, ellipse_road, 0) == []
-    five, _ = affordance.ground_truth(view, ellipse_road)
+    five, _, _, _ = affordance.ground_truth(view, ellipse_road)
     # a0 drives in the left lane: the Host, 6 m ahead in the middle lane, is its D3.
     assert (five.to_middle_m, five.d1_m, five.d2_m) == (4.0, 0.0, 75.0)
     assert five.d3_m == pytest.approx(6.0)

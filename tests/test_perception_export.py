@@ -14,6 +14,7 @@ import pytest
 import torch
 
 from cosim.cli import main
+from cosim.config.io import ConfigError
 from cosim.perception.checkpoint import save_checkpoint
 from cosim.perception.cnn import (
     check_compatible,
@@ -41,13 +42,15 @@ SHIPPED = [ROOT / "models" / name for name in ("compact.pt", "compact14.pt")]
 CAMERA = {"width_px": 40, "height_px": 30}
 
 
-def _checkpoint(path: Path, name: str, size: list[int], **kwargs: object) -> Path:
+def _checkpoint(
+    path: Path, name: str, size: list[int], indicator_set: str = "paper5", **kwargs: object
+) -> Path:
     torch.manual_seed(0)
     kwargs = {"input_size": size, **kwargs} if takes_input_size(name) else kwargs
     meta = {
         "model": name,
         "model_kwargs": builder_kwargs(name, **kwargs),
-        "indicator_set": "paper5",
+        "indicator_set": indicator_set,
         "input_size": size,
         "mean": [0.5, 0.45, 0.4],
         "std": [0.25, 0.2, 0.3],
@@ -101,6 +104,35 @@ def test_every_registered_model_exports(name: str, tmp_path: Path) -> None:
     assert meta["model"] == name and meta["input_size"] == size
     assert OpenCvPredictor(*read_exported(out)).forward(np.zeros((3, 60, 80, 3), np.uint8)).shape
     assert not list(tmp_path.glob("*.tmp"))
+
+
+def test_an_edges_model_drives_with_to_middle_from_the_nearer_edge(
+    tmp_path: Path, test_road: Road
+) -> None:
+    from cosim.perception.cnn import CnnEstimator
+    from cosim.perception.lateral import to_middle_from_edges
+    from cosim.sensing.affordance import carriageway_edges, ground_truth
+
+    checkpoint = _checkpoint(
+        tmp_path / "e.pt", "compact", [30, 40], "paper5_edges", widths=[8, 8, 8]
+    )
+    export_onnx(checkpoint)
+    # A five-indicator driver takes it; a fourteen-indicator one does not.
+    assert check_compatible(checkpoint, "paper5")["indicator_set"] == "paper5_edges"
+    with pytest.raises(ConfigError, match="estimates paper5_edges indicators"):
+        check_compatible(checkpoint, "deepdriving14")
+    estimator = CnnEstimator(checkpoint, test_road)
+    road = test_road
+    s, d = 300.0, -3.0
+    x, y = road.point(s, d)
+    host = VehicleState("host", float(x), float(y), float(road.tangent_yaw(s)), 20.0, 4.5, 1.8,
+                        "e", 0, s, d)  # fmt: skip
+    snap = Snapshot(t_s=0.0, step=0, host=host, agents=(), collisions=())
+    five = estimator(snap, ground_truth(snap, road)).five
+    v = estimator.predictor.predict(estimator.last_image)
+    assert {"edge_l", "edge_r", "to_middle"} <= set(v)
+    want = to_middle_from_edges(v["edge_l"], v["edge_r"], *carriageway_edges(road, s))
+    assert five.to_middle_m == pytest.approx(want) and five.d1_m == pytest.approx(v["d1"])
 
 
 def test_the_metadata_is_onnx_metadata_props(tmp_path: Path) -> None:

@@ -214,7 +214,7 @@ class HighwayEnv(gymnasium.Env):
     def _indicators(self, perceived: Perceived) -> np.ndarray:
         episode = self._episode
         five, fourteen = (
-            episode.truth
+            (episode.truth.five, episode.truth.fourteen)
             if self.env_config.source == "true"
             else (perceived.five, perceived.fourteen)
         )

@@ -11,8 +11,9 @@ The camera is the one the checkpoint's training data was collected with (its man
 in the checkpoint), so a model never sees a view it was not trained on: a checkpoint that does
 not record a valid camera is refused. Evaluation runs use the default appearance. A paper5
 model estimates the five indicators, a deepdriving14 model the fourteen; the other set stays
-None, and `check_compatible` refuses a checkpoint whose set the driver does not read before a
-run starts.
+None; a paper5_edges model gives the five with toMiddle from the nearer road edge and the map
+(cosim.perception.lateral). `check_compatible` refuses a checkpoint whose set the driver does
+not read before a run starts.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ import numpy as np
 
 from cosim.camera.model import CameraConfig
 from cosim.config.io import ConfigError, build
+from cosim.perception.lateral import to_middle_from_edges
 from cosim.perception.runtime import (
     CnnPredictor,
     ExportedModelError,
@@ -36,6 +38,7 @@ from cosim.perception.runtime import (
     read_exported,
 )
 from cosim.perception.seam import Perceived
+from cosim.perception.targets import provides
 from cosim.render import render
 from cosim.road.road import Road
 from cosim.sensing.affordance import (
@@ -43,6 +46,7 @@ from cosim.sensing.affordance import (
     DeepDrivingIndicators,
     GroundTruth,
     Indicators,
+    carriageway_edges,
 )
 from cosim.sim.state import Snapshot
 
@@ -132,7 +136,7 @@ def check_compatible(checkpoint: str | Path, reads: str, runtime: Runtime = "ope
     except ValueError as error:
         raise ConfigError(f"perception.checkpoint: {error}") from None
     have = meta.get("indicator_set")
-    if reads != "truth" and have != reads:
+    if reads != "truth" and provides(have) != reads:
         raise ConfigError(
             f"perception.checkpoint: {checkpoint} estimates {have} indicators but the "
             f"driver reads {reads}"
@@ -154,6 +158,11 @@ class CnnEstimator:
         image = render(snap, self.road, self.camera)
         self.last_image = image
         v = self.predictor.predict(image)
+        if self.indicator_set == "paper5_edges":
+            right_d, left_d = carriageway_edges(self.road, snap.host.s_m)
+            to_middle = to_middle_from_edges(v["edge_l"], v["edge_r"], right_d, left_d)
+            five = Indicators(v["angle"], to_middle, v["d1"], v["d2"], v["d3"])
+            return Perceived(five, None, snap.t_s)
         if self.indicator_set == "paper5":
             five = Indicators(v["angle"], v["to_middle"], v["d1"], v["d2"], v["d3"])
             return Perceived(five, None, snap.t_s)

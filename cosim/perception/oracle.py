@@ -36,7 +36,7 @@ class OracleEstimator:
         self.seed = seed
 
     def __call__(self, snap: Snapshot, truth: GroundTruth) -> Perceived:
-        five, fourteen = truth
+        five, fourteen = truth.five, truth.fourteen
         if self.noise.any:
             rng = np.random.default_rng((self.seed, snap.step, _STREAM))
             five, fourteen = add_noise(five, fourteen, self.noise, rng)

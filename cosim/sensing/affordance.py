@@ -32,6 +32,11 @@ Conventions, stated once for the package (every consumer reads them from here):
   or a missing lane is DD_DEACTIVATED_M (75 m); an empty lane within range reads DD_NO_CAR_M
   (60 m). fast = 1 while the road is straight for at least FAST_STRAIGHT_M ahead.
 
+- edge_l / edge_r (labels only, not indicators) = the Host centre's distance to the carriageway's
+  left / right outer edge (the outer edges of the leftmost / rightmost lanes), positive inside:
+  a CNN can read the nearer edge on any road width, and with the edges' offsets from the map
+  that gives toMiddle (cosim.perception.lateral).
+
 Cost: plain Python over per-road tables cached on first use; ~15 us for both sets with 20 Agents.
 """
 
@@ -50,6 +55,7 @@ from cosim.sim.state import Snapshot, VehicleState
 from cosim.units import wrap_angle
 
 PAPER5_NAMES = ("angle", "to_middle", "d1", "d2", "d3")  # label names of the paper's five
+EDGE_NAMES = ("edge_l", "edge_r")  # label names of the distances to the carriageway's edges
 DIST_CAP_M = 75.0  # m, the five's "no preceding car" value (DeepDriving's normalisation cap)
 DD_NO_CAR_M = 60.0  # m, DeepDriving: an existing lane with no car within range
 DD_DEACTIVATED_M = 75.0  # m, DeepDriving: inactive coordinate system or absent lane
@@ -108,7 +114,7 @@ class DeepDrivingIndicators:
 # Label names of DeepDriving's fourteen, in its output order: the fields' names.
 DEEPDRIVING14_NAMES = tuple(f.name for f in fields(DeepDrivingIndicators))
 # A dataset's label columns, in this order (angle is shared by both sets).
-LABEL_NAMES = PAPER5_NAMES + DEEPDRIVING14_NAMES[1:]
+LABEL_NAMES = PAPER5_NAMES + DEEPDRIVING14_NAMES[1:] + EDGE_NAMES
 
 
 @dataclass(frozen=True)
@@ -130,11 +136,19 @@ class IndicatorNoise:
 
 
 def labels(truth: GroundTruth) -> dict[str, float]:
-    """Both sets as one label row (LABEL_NAMES order; angle is shared)."""
-    five, fourteen = truth
-    out = five.as_dict()
-    out.update((k, v) for k, v in fourteen.as_dict().items() if k != "angle")
+    """Both sets and the edge distances as one label row (LABEL_NAMES order; angle is shared)."""
+    out = truth.five.as_dict()
+    out.update((k, v) for k, v in truth.fourteen.as_dict().items() if k != "angle")
+    out["edge_l"], out["edge_r"] = truth.edge_l_m, truth.edge_r_m
     return out
+
+
+def carriageway_edges(road: Road, s_m: float) -> tuple[float, float]:
+    """(right, left) lateral offsets d of the carriageway's outer edges at s_m, metres, positive
+    left: what the map tells a driver about the road's extent where it is."""
+    t = _tables(road)
+    bounds = t.bounds[_sample(t, s_m)]
+    return bounds[0], bounds[-1]
 
 
 # ---------------------------------------------------------------------- per-road tables
@@ -221,11 +235,14 @@ def _nearest_per_lane(t: _Tables, host: VehicleState, agents, reach_m: float) ->
 
 # ---------------------------------------------------------------------- the two sets
 class GroundTruth(NamedTuple):
-    """Both indicator sets of one Snapshot's Host: computed once a step by the run loop and
-    handed to everyone who needs the truth (perception, dMAE, video, collection labels)."""
+    """Both indicator sets of one Snapshot's Host and its distances to the carriageway's edges:
+    computed once a step by the run loop and handed to everyone who needs the truth
+    (perception, dMAE, video, collection labels)."""
 
     five: Indicators
     fourteen: DeepDrivingIndicators
+    edge_l_m: float  # m, Host centre to the left outer edge, positive inside
+    edge_r_m: float  # m, Host centre to the right outer edge, positive inside
 
 
 def ground_truth(snap: Snapshot, road: Road) -> GroundTruth:
@@ -252,7 +269,8 @@ def _ground_truth(snap: Snapshot, road: Road) -> GroundTruth:
         return min(nearest.get(lane, DIST_CAP_M), DIST_CAP_M)
 
     five = Indicators(angle, d, five_d(own + 1), five_d(own), five_d(own - 1))
-    return GroundTruth(five, _deepdriving(t, i, bounds, d, angle, nearest))
+    fourteen = _deepdriving(t, i, bounds, d, angle, nearest)
+    return GroundTruth(five, fourteen, bounds[-1] - d, d - bounds[0])
 
 
 def _deepdriving(
@@ -304,12 +322,14 @@ def _deepdriving(
 __all__ = [
     "DEEPDRIVING14_NAMES",
     "DIST_CAP_M",
+    "EDGE_NAMES",
     "LABEL_NAMES",
     "PAPER5_NAMES",
     "DeepDrivingIndicators",
     "GroundTruth",
     "IndicatorNoise",
     "Indicators",
+    "carriageway_edges",
     "ground_truth",
     "labels",
 ]

@@ -63,7 +63,7 @@ class TrainConfig:
 
     model: str = param("compact", "registered: alexnet_plus | googlenet | googlenet_plus | compact")
     model_kwargs: Mapping[str, Any] = param({}, "the builder's keyword args")
-    indicator_set: str = param("paper5", "paper5 | deepdriving14")
+    indicator_set: str = param("paper5", "paper5 | paper5_edges | deepdriving14")
     input_size: tuple[int, int] | None = param(
         None, "(H, W) pixels fed to the net", min=8, max=4096
     )

@@ -25,7 +25,7 @@ from cosim.atomic import atomic_write
 from cosim.sensing.affordance import LABEL_NAMES
 
 DATASET_FORMAT = "cosim-frames"
-DATASET_VERSION = 1
+DATASET_VERSION = 2  # 2: the edge_l / edge_r label columns
 MANIFEST = "manifest.json"
 LABELS = "labels.csv"
 META_COLUMNS = ("shard", "index", "track", "scenario", "t_s")
