@@ -49,9 +49,13 @@ def vtype_attributes() -> frozenset[str]:
 
 
 def load_profiles(extra: dict[str, dict[str, object]] | None = None) -> dict[str, dict[str, str]]:
-    """The shipped profiles, with `extra` added or replacing same-named ones; all validated."""
+    """The shipped profiles, with `extra` added or replacing same-named ones; all validated.
+
+    In a fixed order, whatever order `extra` was written in: the shipped ones in the file's
+    order (a replaced one keeps its place), then the new ones by name."""
     profiles = yaml.safe_load(BEHAVIOURS_FILE.read_text())
-    profiles.update(extra or {})
+    extra = extra or {}
+    profiles.update({name: extra[name] for name in sorted(extra, key=str)})
     allowed = vtype_attributes()
     out: dict[str, dict[str, str]] = {}
     for name, attrs in profiles.items():
@@ -138,7 +142,12 @@ def _xml_value(value: object) -> str:
 
 
 def assign_profiles(count: int, mix: dict[str, float], profiles: dict, seed: int) -> list[str]:
-    """`count` profile names in the shares of `mix` (largest remainder), shuffled by seed."""
+    """`count` profile names in the shares of `mix` (largest remainder), shuffled by seed.
+
+    The names are listed in the order of `profiles` (load_profiles': fixed) before the
+    shuffle, not in the order of `mix`: a mapping's key order is not part of a config (the
+    same behaviours written in another order, as a sorted YAML dump writes them, give the
+    same Agents)."""
     for name, share in mix.items():
         if name not in profiles:
             known = ", ".join(sorted(profiles))
@@ -153,7 +162,7 @@ def assign_profiles(count: int, mix: dict[str, float], profiles: dict, seed: int
     spare = count - sum(counts.values())
     for n in sorted(exact, key=lambda n: (counts[n] - exact[n], n))[:spare]:
         counts[n] += 1
-    names = [n for n in mix for _ in range(counts.get(n, 0))]
+    names = [n for n in profiles for _ in range(counts.get(n, 0))]
     np.random.default_rng(seed).shuffle(names)
     return names
 
