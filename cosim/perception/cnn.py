@@ -28,7 +28,7 @@ import numpy as np
 
 from cosim.camera.model import CameraConfig
 from cosim.config.io import ConfigError, build
-from cosim.perception.lateral import to_middle_from_edges
+from cosim.perception.lateral import map_edges, to_middle_from_edges
 from cosim.perception.runtime import (
     CnnPredictor,
     ExportedModelError,
@@ -46,7 +46,6 @@ from cosim.sensing.affordance import (
     DeepDrivingIndicators,
     GroundTruth,
     Indicators,
-    carriageway_edges,
 )
 from cosim.sim.state import Snapshot
 
@@ -159,8 +158,8 @@ class CnnEstimator:
         self.last_image = image
         v = self.predictor.predict(image)
         if self.indicator_set == "paper5_edges":
-            right_d, left_d = carriageway_edges(self.road, snap.host.s_m)
-            to_middle = to_middle_from_edges(v["edge_l"], v["edge_r"], right_d, left_d)
+            edges = map_edges(self.road, snap.host.s_m)
+            to_middle = to_middle_from_edges(v["edge_l"], v["edge_r"], v["to_middle"], *edges)
             five = Indicators(v["angle"], to_middle, v["d1"], v["d2"], v["d3"])
             return Perceived(five, None, snap.t_s)
         if self.indicator_set == "paper5":

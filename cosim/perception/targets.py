@@ -17,7 +17,8 @@ each output slot estimates and how it is scaled into (0, 1).
   outer edges (labels edge_l, edge_r) in slots 2 and 3, d·0.04 + 0.1, which sends [−2.5, 22.5] m
   onto [0, 1] (four 4 m lanes are 16 m wide), each with half toMiddle's weight. It gives the
   paper's five to a driver: the closed loop takes toMiddle from the nearer edge and the map
-  (cosim.perception.lateral), since on a wide road the far side is too far to count lanes on.
+  (cosim.perception.lateral; docs/indicators.md, 4a), since on a wide road the far side is
+  too far to count lanes on.
 
 Clipping: `encode` caps distances at DIST_CAP_M, 75 m (the top of DeepDriving's distance
 range), and clips every other label to the physical interval whose image is [0, 1], the

@@ -35,7 +35,7 @@ Conventions, stated once for the package (every consumer reads them from here):
 - edge_l / edge_r (labels only, not indicators) = the Host centre's distance to the carriageway's
   left / right outer edge (the outer edges of the leftmost / rightmost lanes), positive inside:
   a CNN can read the nearer edge on any road width, and with the edges' offsets from the map
-  that gives toMiddle (cosim.perception.lateral).
+  that gives toMiddle (cosim.perception.lateral.map_edges).
 
 Cost: plain Python over per-road tables cached on first use; ~15 us for both sets with 20 Agents.
 """
@@ -141,14 +141,6 @@ def labels(truth: GroundTruth) -> dict[str, float]:
     out.update((k, v) for k, v in truth.fourteen.as_dict().items() if k != "angle")
     out["edge_l"], out["edge_r"] = truth.edge_l_m, truth.edge_r_m
     return out
-
-
-def carriageway_edges(road: Road, s_m: float) -> tuple[float, float]:
-    """(right, left) lateral offsets d of the carriageway's outer edges at s_m, metres, positive
-    left: what the map tells a driver about the road's extent where it is."""
-    t = _tables(road)
-    bounds = t.bounds[_sample(t, s_m)]
-    return bounds[0], bounds[-1]
 
 
 # ---------------------------------------------------------------------- per-road tables
@@ -329,7 +321,6 @@ __all__ = [
     "GroundTruth",
     "IndicatorNoise",
     "Indicators",
-    "carriageway_edges",
     "ground_truth",
     "labels",
 ]

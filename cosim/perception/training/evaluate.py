@@ -64,7 +64,7 @@ def smae(
         tm, el, er = (np.asarray(labels[n], np.float64) for n in ("to_middle", "edge_l", "edge_r"))
         pred["to_middle_direct"] = pred["to_middle"]
         pred["to_middle"] = to_middle_from_edges_array(
-            pred["edge_l"], pred["edge_r"], tm - er, tm + el
+            pred["edge_l"], pred["edge_r"], pred["to_middle"], tm - er, tm + el
         )
     result: dict[str, float | None] = {}
     for name, values in pred.items():
