@@ -220,8 +220,19 @@ class Road:
         return s, d
 
     @functools.cached_property
-    def _xy_lists(self) -> tuple[list[float], list[float]]:
-        return self.xy[:, 0].tolist(), self.xy[:, 1].tolist()
+    def _segments(self) -> list[tuple[float, float, float, float, float, float]]:
+        """(ax, ay, ex, ey, |e|^2 or 1, sqrt of it) of the chord from sample k to the next
+        (to sample 0 from the last on a loop), as project_one computed them per call."""
+        xs, ys = self.xy[:, 0].tolist(), self.xy[:, 1].tolist()
+        n = len(xs)
+        out = []
+        for i0 in range(n if self.closed else n - 1):
+            i1 = (i0 + 1) % n
+            ax, ay = xs[i0], ys[i0]
+            ex, ey = xs[i1] - ax, ys[i1] - ay
+            seg2 = ex * ex + ey * ey or 1.0
+            out.append((ax, ay, ex, ey, seg2, math.sqrt(seg2)))
+        return out
 
     def project_one(
         self, x: float, y: float, s_hint: float, window: int = 3
@@ -231,33 +242,33 @@ class Road:
         Searches `window` segments either side of the hint and walks on while the nearest
         segment is at the window's edge, so a stale hint still converges.
         """
-        xs, ys = self._xy_lists
-        n = len(xs)
+        segments = self._segments
+        n = len(self.xy)
+        closed = self.closed
         centre = int(s_hint / self.ds_m)
         for _ in range(64):
-            best = (math.inf, 0, 0.0, 0.0)
+            best_d2, best_i, best_along, best_d = math.inf, 0, 0.0, 0.0
             for i in range(centre - window, centre + window + 1):
-                if self.closed:
-                    i0, i1 = i % n, (i + 1) % n
+                if closed:
+                    k = i % n
                 elif 0 <= i < n - 1:
-                    i0, i1 = i, i + 1
+                    k = i
                 else:
                     continue
-                ax, ay = xs[i0], ys[i0]
-                ex, ey = xs[i1] - ax, ys[i1] - ay
-                seg2 = ex * ex + ey * ey or 1.0
+                ax, ay, ex, ey, seg2, seg_len = segments[k]
                 t = min(1.0, max(0.0, ((x - ax) * ex + (y - ay) * ey) / seg2))
                 cx, cy = ax + t * ex - x, ay + t * ey - y
                 dist2 = cx * cx + cy * cy
-                if dist2 < best[0]:
+                if dist2 < best_d2:
                     cross = ex * (y - ay) - ey * (x - ax)
-                    best = (dist2, i, t * math.sqrt(seg2), math.copysign(math.sqrt(dist2), cross))
-            offset = best[1] - centre
-            if abs(offset) < window or (not self.closed and best[1] in (0, n - 2)):
+                    best_d2, best_i, best_along = dist2, i, t * seg_len
+                    best_d = math.copysign(math.sqrt(dist2), cross)
+            offset = best_i - centre
+            if abs(offset) < window or (not closed and best_i in (0, n - 2)):
                 break
-            centre = best[1]
-        s = best[1] * self.ds_m + best[2]
-        return float(self.wrap(s)) if self.closed else s, best[3]
+            centre = best_i
+        s = best_i * self.ds_m + best_along
+        return float(self.wrap(s)) if closed else s, best_d
 
     def sumo_to_sd(self, lane_id: str, lane_pos_m: float, lateral_m: float) -> tuple[float, float]:
         """(s, d) of a SUMO lane position (lane_pos_m along the lane, lateral_m from its centre,
