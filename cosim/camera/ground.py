@@ -236,7 +236,9 @@ def _window_offsets(n: int, ds_m: float, closed: bool, cfg: RasterConfig) -> np.
     while x <= cfg.ahead_m:
         ahead.append(int(round(x / ds_m)))
         x += max(ds_m, cfg.spacing_per_m * x)
-    rel = np.concatenate([np.arange(-int(cfg.behind_m / ds_m), 0), np.unique(ahead)])
+    # sorted(set()), not np.unique: that imports numpy.ma on its first call (25 ms of a run's
+    # start-up, measured)
+    rel = np.concatenate([np.arange(-int(cfg.behind_m / ds_m), 0), np.array(sorted(set(ahead)))])
     return rel[rel - rel[0] < n - 1] if closed else rel
 
 
@@ -336,12 +338,14 @@ def draw_ground(
         F = _fixed(np.concatenate([P.reshape(-1, 3), dashes.reshape(-1, 3)]))
         right, left, shoulders, asphalt = F[_strip_index(len(P))]
         quads = list(F[P.shape[0] * 8 :].reshape(-1, 4, 2))
+    # Clipping can leave a strip nothing; a dash always keeps its 4 corners (the dashes left
+    # lie wholly in front of the clip line).
+    lines = [p for p in (right, left) if len(p) >= 3]
     for polys, colour in (
-        ([shoulders], look.shoulder_bgr),
-        ([asphalt], look.road_bgr),
-        ([right, left, *quads], look.marking_colour),
+        ([shoulders] if len(shoulders) >= 3 else [], look.shoulder_bgr),
+        ([asphalt] if len(asphalt) >= 3 else [], look.road_bgr),
+        (lines + quads, look.marking_colour),
     ):
-        polys = [p for p in polys if len(p) >= 3]  # clipping can leave nothing
         if polys:
             cv2.fillPoly(raster, polys, colour, cv2.LINE_8, SHIFT)
 
