@@ -123,6 +123,23 @@ def _look(plan: _Plan, app: Appearance, width: int, height: int) -> _Look:
     )
 
 
+# (camera, appearance, plan, look) of the last frame. Both configurations are frozen, so the
+# same objects mean the same plan; checking identity spares the lru_caches' hashing of them
+# (~4 µs a frame: a dataclass hashes all its fields on every call).
+_last: tuple = (None, None, None, None)
+
+
+def _plan_and_look(camera: CameraConfig, app: Appearance) -> tuple[_Plan, _Look]:
+    global _last
+    last = _last
+    if last[0] is camera and last[1] is app:
+        return last[2], last[3]
+    plan = _plan(camera, app.pitch_jitter_deg, app.roll_jitter_deg, app.height_jitter_m)
+    look = _look(plan, app, camera.width_px, camera.height_px)
+    _last = (camera, app, plan, look)
+    return plan, look
+
+
 def _haze_alpha(dist_m: np.ndarray, app: Appearance) -> np.ndarray:
     """Share of the horizon colour in what lies dist_m from the camera."""
     far = np.maximum(np.minimum(dist_m, 1e9) - HAZE_START_M, 0.0)
@@ -138,8 +155,7 @@ def render(
         raise ValueError("render needs a snapshot with a Host")
     app = DEFAULT_APPEARANCE if appearance is None else appearance
     w_px, h_px = camera.width_px, camera.height_px
-    plan = _plan(camera, app.pitch_jitter_deg, app.roll_jitter_deg, app.height_jitter_m)
-    look = _look(plan, app, w_px, h_px)
+    plan, look = _plan_and_look(camera, app)
     img = np.empty((h_px, w_px, 3), np.uint8)
     img[: len(look.sky)] = look.sky
     raster = look.grass.copy()

@@ -94,27 +94,47 @@ class _Paint(dict):
 
     def __missing__(self, vehicle_id: str):
         colour = self.k0 + self.k1 * np.array(self.app.vehicle_colour(vehicle_id), float)
-        self[vehicle_id] = (colour, [tuple(c) for c in np.rint(colour).astype(int).tolist()])
+        fills = [tuple(c) for c in np.rint(colour).astype(int).tolist()]
+        # its colours and their way to the horizon colour, as plain floats for fills
+        rows = [list(zip(c, d)) for c, d in zip(colour.tolist(), (self.horizon - colour).tolist())]
+        self[vehicle_id] = (rows, fills)
         return self[vehicle_id]
 
     def fills(self, cars: list[tuple[str, float]]) -> list:
         """Polygon colours of each (vehicle id, distance) seen: faded towards the horizon
-        colour beyond the haze start (one numpy pass over all the hazed cars)."""
+        colour beyond the haze start. The fade's share is one numpy pass over all the hazed
+        cars (its expm1 as before); the mix, a few cars' 33 numbers, is plain Python (a numpy
+        pass cost more in its calls), with the same operations: round(c + alpha (h - c))."""
         out = [self[vid][1] for vid, _ in cars]
         far = [k for k, (_, dist) in enumerate(cars) if dist > HAZE_START_M]
         if self.app.haze > 0 and far:
-            colour = np.stack([self[cars[k][0]][0] for k in far])  # (cars, polygons, 3)
             beyond = np.array([cars[k][1] for k in far]) - HAZE_START_M
-            alpha = (self.app.haze * -np.expm1(-beyond / self.app.haze_distance_m))[:, None, None]
-            hazed = np.rint(colour + alpha * (self.horizon - colour)).astype(int).tolist()
-            for k, fill in zip(far, hazed):
-                out[k] = fill
+            alpha = (self.app.haze * -np.expm1(-beyond / self.app.haze_distance_m)).tolist()
+            for k, a in zip(far, alpha):
+                out[k] = [
+                    [round(c + a * d) for c, d in row] for row in self[cars[k][0]][0]
+                ]  # fmt: skip
         return out
 
 
 @functools.lru_cache(maxsize=16)
 def _paint(app: Appearance) -> _Paint:
     return _Paint(app)
+
+
+# (camera, appearance, (paint, cos, sin of the half field of view)) of the last frame: frozen
+# configurations, so identity spares the lru_caches' hashing of them (as cosim.render's).
+_last: tuple = (None, None, None)
+
+
+def _per_look(camera: CameraConfig, app: Appearance) -> tuple[_Paint, float, float]:
+    global _last
+    last = _last
+    if last[0] is camera and last[1] is app:
+        return last[2]
+    found = (_paint(app), *_half_fov(camera))
+    _last = (camera, app, found)
+    return found
 
 
 def draw_vehicles(
@@ -140,14 +160,13 @@ def draw_vehicles(
     # Rows of M for a car's centre at half its height (the bounding sphere's centre).
     (x0, x1, x2, x3), (y0, y1, y2, y3), (z0, z1, z2, z3) = rows
     x3, y3, z3 = x3 + x2 * height / 2, y3 + y2 * height / 2, z3 + z2 * height / 2
-    cos_h, sin_h = _half_fov(camera)
+    paint, cos_h, sin_h = _per_look(camera, app)
     near, far = camera.near_m, camera.vehicle_range_m
     # The camera in the world, to pick the faces that look at it.
     mount_x, mount_y = float(model.t[0]), float(model.t[1])
     eye_x, eye_y = host.x_m + c * mount_x - s * mount_y, host.y_m + s * mount_x + c * mount_y
     roof = 16 if model.t[2] > height else 0
     focal = model.K[0, 0]
-    paint = _paint(app)
     seen = []  # (distance, features, polygons, vehicle id)
     for v in snapshot.agents:
         # Cull on the bounding sphere: behind the near plane, beyond range, outside the frustum.
@@ -179,9 +198,10 @@ def draw_vehicles(
     if uvw[..., 2].min() >= near:  # (the third row of K is 0 0 1: w is depth)
         uv = cv2.convertPointsFromHomogeneous(uvw.reshape(-1, 1, 3).astype(np.float32))
         fixed = np.rint(uv[:, 0]).astype(np.int32).reshape(len(q), -1, 2)
-        for corners, (_, _, polys, _), fill in zip(fixed, seen, fills):
+        faces = fixed.take(_FACES, axis=1)  # (cars, polygons, 4, 2): one gather for them all
+        for corners, (_, _, polys, _), fill in zip(faces, seen, fills):
             for k in polys:
-                cv2.fillConvexPoly(img, corners[_FACES[k]], fill[k], _LINE[k], SHIFT)
+                cv2.fillConvexPoly(img, corners[k], fill[k], _LINE[k], SHIFT)
         return
     # Some car reaches behind the near plane: clip its faces there.
     pc = (q @ (basis @ M.T).reshape(7, -1)).reshape(len(q), -1, 3)  # camera frame
