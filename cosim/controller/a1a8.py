@@ -71,7 +71,7 @@ Agents, seeds 0-9; 40 Agents with 1.25 x Table 1 noise, seeds 0-4); they differ 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Literal
 
 from cosim.controller.agentstate import (
@@ -146,6 +146,16 @@ class A1A8State:
     last_t_s: float = math.nan
     agent_state: int = 0  # the last A8 state (for logs)
     lane_changes: int = 0  # lane changes A2 decided
+
+
+def _replace(st: A1A8State, **changes: object) -> A1A8State:
+    """dataclasses.replace(st, **changes) for A1A8State, which has no __post_init__: a copy of
+    its fields' dict (8 -> ~1 µs a call on the project's machine; three or four a step)."""
+    new = object.__new__(A1A8State)
+    fields = new.__dict__
+    fields.update(st.__dict__)
+    fields.update(changes)
+    return new
 
 
 # ---------------------------------------------------------------------- A1, A3
@@ -248,16 +258,16 @@ def road_curvature(
     """The curvature ALLOWEDSPEED needs, from successive tangent estimates Angle + yaw."""
     travelled = st.travelled_m + v_mps * dt_s
     if ind.angle_rad == st.last_angle_rad:  # no new perception frame
-        return replace(st, travelled_m=travelled)
+        return _replace(st, travelled_m=travelled)
     tangent = wrap_angle(ind.angle_rad + yaw_rad)
-    st = replace(st, last_angle_rad=ind.angle_rad, travelled_m=travelled)
+    st = _replace(st, last_angle_rad=ind.angle_rad, travelled_m=travelled)
     if math.isnan(st.tangent_rad):
-        return replace(st, tangent_rad=tangent, travelled_m=0.0)
+        return _replace(st, tangent_rad=tangent, travelled_m=0.0)
     if travelled < p.kappa_baseline_m:
         return st
     kappa = wrap_angle(tangent - st.tangent_rad) / travelled
     smoothed = st.kappa_per_m + p.kappa_smoothing * (kappa - st.kappa_per_m)
-    return replace(st, tangent_rad=tangent, travelled_m=0.0, kappa_per_m=smoothed)
+    return _replace(st, tangent_rad=tangent, travelled_m=0.0, kappa_per_m=smoothed)
 
 
 def following_speed(
@@ -357,9 +367,11 @@ def decide(
     dt = 0.0 if math.isnan(st.last_t_s) else max(0.0, t_s - st.last_t_s)
     if st.target_lane < 0 or math.isnan(st.offset_m):
         lane = layout.lane_of(ind.to_middle_m)
-        st = replace(st, target_lane=lane, offset_m=layout.offsets_m[lane])
+        st = _replace(st, target_lane=lane, offset_m=layout.offsets_m[lane])
     elif st.target_centre_m == st.target_centre_m:  # (not NaN) where lanes renumber, follow it
-        st = replace(st, target_lane=layout.nearest(st.target_centre_m))
+        lane = layout.nearest(st.target_centre_m)
+        if lane != st.target_lane:
+            st = _replace(st, target_lane=lane)
     path = host_path(ind.to_middle_m, st.offset_m, width, p.a8)
     agents = assess(readings, v, length, width, path, p.a8)
     offset, target, returning = get_offset(
@@ -375,7 +387,7 @@ def decide(
     if brake_cmd > 0.0:
         accel_cmd = 0.0
     changes = st.lane_changes + (target != st.target_lane)
-    st = replace(
+    st = _replace(
         st, offset_m=offset, target_lane=target, target_centre_m=layout.offsets_m[target],
         returning=returning, last_t_s=t_s, agent_state=agents.state, lane_changes=changes,
     )  # fmt: skip
