@@ -229,9 +229,9 @@ def _rows(spec: RasterSpec) -> tuple:
 
 # ---------------------------------------------------------------------- drawing
 @functools.lru_cache(maxsize=32)
-def _window_offsets(n: int, ds_m: float, closed: bool, cfg: RasterConfig) -> np.ndarray:
+def _window_offsets(n: int, ds_m: float, closed: bool, cfg: RasterConfig) -> tuple[np.ndarray, int]:
     """Sample offsets from the Host's sample: every sample near it, sparser far ahead (the
-    far road covers few pixels)."""
+    far road covers few pixels); and the Host's own sample's place among them."""
     ahead, x = [], 0.0
     while x <= cfg.ahead_m:
         ahead.append(int(round(x / ds_m)))
@@ -239,7 +239,8 @@ def _window_offsets(n: int, ds_m: float, closed: bool, cfg: RasterConfig) -> np.
     # sorted(set()), not np.unique: that imports numpy.ma on its first call (25 ms of a run's
     # start-up, measured)
     rel = np.concatenate([np.arange(-int(cfg.behind_m / ds_m), 0), np.array(sorted(set(ahead)))])
-    return rel[rel - rel[0] < n - 1] if closed else rel
+    rel = rel[rel - rel[0] < n - 1] if closed else rel
+    return rel, int(np.searchsorted(rel, 0))
 
 
 @functools.lru_cache(maxsize=64)
@@ -292,20 +293,22 @@ def draw_ground(
     marks = road_marks(road)
     lift = _lift(spec, host)
     n = len(marks.samples)
-    rel = _window_offsets(n, road.ds_m, road.closed, cfg)
+    rel, host_j = _window_offsets(n, road.ds_m, road.closed, cfg)
     s_host = host.s_m
     if not math.isfinite(s_host):  # not placed on the Road by the bridge: project (slow, rare)
         s_host = float(road.project(host.x_m, host.y_m)[0][0])
     i_host = int(s_host / road.ds_m)
     if road.closed:
-        idx = (i_host + rel) % n
+        if len(rel) < 2:
+            return
+        smp = marks.samples.take(i_host + rel, axis=0, mode="wrap")  # (i_host + rel) % n
     else:
         idx = i_host + rel
         rel = rel[(idx >= 0) & (idx < n)]
-        idx = i_host + rel
-    if len(idx) < 2:
-        return
-    smp = marks.samples[idx]
+        if len(rel) < 2:
+            return
+        host_j = int(np.searchsorted(rel, 0))
+        smp = marks.samples[i_host + rel]
     ab = smp[:, :5] @ lift  # (K, 6)
     # Painted lines are kept >= 1 raster px wide so that far ones do not break up.
     px_m = 1.0 / abs(spec.G[0, 1])  # metres per raster px at w = 1 (w scales it)
@@ -319,8 +322,7 @@ def draw_ground(
     if spec.w_visible is not None and spec.w_clip is not None:
         # Drop the leading samples that lie wholly before the nearest visible ground (w below
         # w_visible is never seen): usually that removes everything behind the clip line, so
-        # the strips need no clipping.
-        host_j = int(np.searchsorted(rel, 0))  # the Host's sample in the window
+        # the strips need no clipping. (host_j: the Host's sample in the window.)
         w_far = P[: host_j + 8, ::7, 2].max(axis=1).tolist()
         first = next((j for j, w in enumerate(w_far) if w > spec.w_visible), None)
         start = max(first - 1, 0) if first is not None else max(len(w_far) - 1, 0)
