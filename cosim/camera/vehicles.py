@@ -100,20 +100,23 @@ class _Paint(dict):
         self[vehicle_id] = (rows, fills)
         return self[vehicle_id]
 
-    def fills(self, cars: list[tuple[str, float]]) -> list:
-        """Polygon colours of each (vehicle id, distance) seen: faded towards the horizon
-        colour beyond the haze start. The fade's share is one numpy pass over all the hazed
-        cars (its expm1 as before); the mix, a few cars' 33 numbers, is plain Python (a numpy
-        pass cost more in its calls), with the same operations: round(c + alpha (h - c))."""
-        out = [self[vid][1] for vid, _ in cars]
-        far = [k for k, (_, dist) in enumerate(cars) if dist > HAZE_START_M]
+    def fills(self, cars: list[tuple[str, float, tuple[int, ...]]]) -> list:
+        """Polygon colours of each (vehicle id, distance, polygons drawn) seen: faded towards
+        the horizon colour beyond the haze start. The fade's share is one numpy pass over all
+        the hazed cars (its expm1 as before); the mix of the drawn polygons' colours, a few
+        dozen numbers, is plain Python (a numpy pass cost more in its calls), with the same
+        operations: round(c + alpha (h - c))."""
+        out = [self[vid][1] for vid, _, _ in cars]
+        far = [k for k, (_, dist, _) in enumerate(cars) if dist > HAZE_START_M]
         if self.app.haze > 0 and far:
             beyond = np.array([cars[k][1] for k in far]) - HAZE_START_M
             alpha = (self.app.haze * -np.expm1(-beyond / self.app.haze_distance_m)).tolist()
             for k, a in zip(far, alpha):
-                out[k] = [
-                    [round(c + a * d) for c, d in row] for row in self[cars[k][0]][0]
-                ]  # fmt: skip
+                vid, _, polys = cars[k]
+                rows, fill = self[vid][0], list(out[k])
+                for j in polys:
+                    fill[j] = [round(c + a * d) for c, d in rows[j]]
+                out[k] = fill
         return out
 
 
@@ -191,7 +194,7 @@ def draw_vehicles(
     if not seen:
         return
     seen.sort(key=lambda item: -item[0])  # painter's algorithm: far cars first
-    fills = paint.fills([(vid, dist) for dist, _, _, vid in seen])
+    fills = paint.fills([(vid, dist, polys) for dist, _, polys, vid in seen])
     q = np.array([item[1] for item in seen])
     basis = _corner_basis(height)
     uvw = (q @ (basis @ (_fixed_point_K(model) @ M).T).reshape(7, -1)).reshape(len(q), -1, 3)
