@@ -287,15 +287,16 @@ def _engine_torque_nm(p: CarParams, rpm: float) -> float:
     return ts[i - 1] + (ts[i] - ts[i - 1]) * (rpm - r0) / (r1 - r0)
 
 
-def _wheel(
-    om, u, du, w, fz, t_drive, t_brake, inertia, h, p_r, inv_kp, inv_ap, vmin, mu, c, b, side
-):
+def _wheel(om, u, du, w, fz, t_drive, t_brake, inertia, tyre):
     """One wheel, one substep: semi-implicit spin update with the tyre's secant stiffness
     frozen (stable for any stiffness), then the tyre forces (wheel frame) at the new spin.
     u, w: wheel-frame ground velocity of the contact patch (forward, left) at the start;
     du: predicted change of u over the substep. The secant comes from the consistent start
     state, the force from the consistent end state: otherwise slip lags or leads by h*ax
-    and the force overshoots the peak. side: side-force factor (friction ellipse)."""
+    and the force overshoots the peak. tyre: (h, p_r, inv_kp, inv_ap, vmin, mu, c, b, side),
+    side the side-force factor (friction ellipse); one tuple, not nine arguments, a call (28
+    calls a step: the unpacking here is cheaper than the caller's)."""
+    h, p_r, inv_kp, inv_ap, vmin, mu, c, b, side = tyre
     den = abs(u)
     if den < vmin:
         den = vmin
@@ -413,16 +414,16 @@ def step(p: CarParams, s: CarState, command: HostCommand, dt_s: float) -> CarSta
         vyf, vyr, dv = vy + a_f * yr, vy - b_r * yr, yr * ht
         wf = vyf * cd - vx * sd
         om_fl, fx_fl, fy_fl = _wheel(
-            om_fl, (vx - dv) * cd + vyf * sd, du, wf, fz_f, 0.0, tb_f + crr_r * fz_f, i_f, *tyre_f
+            om_fl, (vx - dv) * cd + vyf * sd, du, wf, fz_f, 0.0, tb_f + crr_r * fz_f, i_f, tyre_f
         )
         om_fr, fx_fr, fy_fr = _wheel(
-            om_fr, (vx + dv) * cd + vyf * sd, du, wf, fz_f, 0.0, tb_f + crr_r * fz_f, i_f, *tyre_f
+            om_fr, (vx + dv) * cd + vyf * sd, du, wf, fz_f, 0.0, tb_f + crr_r * fz_f, i_f, tyre_f
         )
         om_rl, fx_rl, fy_rl = _wheel(
-            om_rl, vx - dv, du, vyr, fz_r, 0.5 * t_axle, tb_r + crr_r * fz_r, i_r, *tyre_r
+            om_rl, vx - dv, du, vyr, fz_r, 0.5 * t_axle, tb_r + crr_r * fz_r, i_r, tyre_r
         )
         om_rr, fx_rr, fy_rr = _wheel(
-            om_rr, vx + dv, du, vyr, fz_r, 0.5 * t_axle, tb_r + crr_r * fz_r, i_r, *tyre_r
+            om_rr, vx + dv, du, vyr, fz_r, 0.5 * t_axle, tb_r + crr_r * fz_r, i_r, tyre_r
         )
         fxf, fyf = fx_fl + fx_fr, fy_fl + fy_fr
         fx_b = fxf * cd - fyf * sd + fx_rl + fx_rr
