@@ -236,8 +236,7 @@ def _window_offsets(n: int, ds_m: float, closed: bool, cfg: RasterConfig) -> tup
     while x <= cfg.ahead_m:
         ahead.append(int(round(x / ds_m)))
         x += max(ds_m, cfg.spacing_per_m * x)
-    # sorted(set()), not np.unique: that imports numpy.ma on its first call (25 ms of a run's
-    # start-up, measured)
+    # sorted(set()): np.unique imports numpy.ma on its first call (25 ms of a run's start-up)
     rel = np.concatenate([np.arange(-int(cfg.behind_m / ds_m), 0), np.array(sorted(set(ahead)))])
     rel = rel[rel - rel[0] < n - 1] if closed else rel
     return rel, int(np.searchsorted(rel, 0))
@@ -299,16 +298,14 @@ def draw_ground(
         s_host = float(road.project(host.x_m, host.y_m)[0][0])
     i_host = int(s_host / road.ds_m)
     if road.closed:
-        if len(rel) < 2:
-            return
         smp = marks.samples.take(i_host + rel, axis=0, mode="wrap")  # (i_host + rel) % n
     else:
         idx = i_host + rel
         rel = rel[(idx >= 0) & (idx < n)]
-        if len(rel) < 2:
-            return
         host_j = int(np.searchsorted(rel, 0))
         smp = marks.samples[i_host + rel]
+    if len(rel) < 2:
+        return
     ab = smp[:, :5] @ lift  # (K, 6)
     # Painted lines are kept >= 1 raster px wide so that far ones do not break up.
     px_m = 1.0 / abs(spec.G[0, 1])  # metres per raster px at w = 1 (w scales it)
@@ -340,8 +337,7 @@ def draw_ground(
         F = _fixed(np.concatenate([P.reshape(-1, 3), dashes.reshape(-1, 3)]))
         right, left, shoulders, asphalt = F[_strip_index(len(P))]
         quads = list(F[P.shape[0] * 8 :].reshape(-1, 4, 2))
-    # Clipping can leave a strip nothing; a dash always keeps its 4 corners (the dashes left
-    # lie wholly in front of the clip line).
+    # Clipping can leave a strip nothing; a dash left keeps its 4 corners (wholly in front).
     lines = [p for p in (right, left) if len(p) >= 3]
     for polys, colour in (
         ([shoulders] if len(shoulders) >= 3 else [], look.shoulder_bgr),

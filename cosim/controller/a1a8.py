@@ -149,12 +149,9 @@ class A1A8State:
 
 
 def _replace(st: A1A8State, **changes: object) -> A1A8State:
-    """dataclasses.replace(st, **changes) for A1A8State, which has no __post_init__: a copy of
-    its fields' dict (8 -> ~1 µs a call on the project's machine; three or four a step)."""
+    """dataclasses.replace for A1A8State (no __post_init__): its dict copied (8 -> 1.5 µs)."""
     new = object.__new__(A1A8State)
-    fields = new.__dict__
-    fields.update(st.__dict__)
-    fields.update(changes)
+    new.__dict__.update(st.__dict__, **changes)
     return new
 
 
