@@ -229,15 +229,17 @@ def _rows(spec: RasterSpec) -> tuple:
 
 # ---------------------------------------------------------------------- drawing
 @functools.lru_cache(maxsize=32)
-def _window_offsets(n: int, ds_m: float, closed: bool, cfg: RasterConfig) -> np.ndarray:
+def _window_offsets(n: int, ds_m: float, closed: bool, cfg: RasterConfig) -> tuple[np.ndarray, int]:
     """Sample offsets from the Host's sample: every sample near it, sparser far ahead (the
-    far road covers few pixels)."""
+    far road covers few pixels); and the Host's own sample's place among them."""
     ahead, x = [], 0.0
     while x <= cfg.ahead_m:
         ahead.append(int(round(x / ds_m)))
         x += max(ds_m, cfg.spacing_per_m * x)
-    rel = np.concatenate([np.arange(-int(cfg.behind_m / ds_m), 0), np.unique(ahead)])
-    return rel[rel - rel[0] < n - 1] if closed else rel
+    # sorted(set()): np.unique imports numpy.ma on its first call (25 ms of a run's start-up)
+    rel = np.concatenate([np.arange(-int(cfg.behind_m / ds_m), 0), np.array(sorted(set(ahead)))])
+    rel = rel[rel - rel[0] < n - 1] if closed else rel
+    return rel, int(np.searchsorted(rel, 0))
 
 
 @functools.lru_cache(maxsize=64)
@@ -290,20 +292,20 @@ def draw_ground(
     marks = road_marks(road)
     lift = _lift(spec, host)
     n = len(marks.samples)
-    rel = _window_offsets(n, road.ds_m, road.closed, cfg)
+    rel, host_j = _window_offsets(n, road.ds_m, road.closed, cfg)
     s_host = host.s_m
     if not math.isfinite(s_host):  # not placed on the Road by the bridge: project (slow, rare)
         s_host = float(road.project(host.x_m, host.y_m)[0][0])
     i_host = int(s_host / road.ds_m)
     if road.closed:
-        idx = (i_host + rel) % n
+        smp = marks.samples.take(i_host + rel, axis=0, mode="wrap")  # (i_host + rel) % n
     else:
         idx = i_host + rel
         rel = rel[(idx >= 0) & (idx < n)]
-        idx = i_host + rel
-    if len(idx) < 2:
+        host_j = int(np.searchsorted(rel, 0))
+        smp = marks.samples[i_host + rel]
+    if len(rel) < 2:
         return
-    smp = marks.samples[idx]
     ab = smp[:, :5] @ lift  # (K, 6)
     # Painted lines are kept >= 1 raster px wide so that far ones do not break up.
     px_m = 1.0 / abs(spec.G[0, 1])  # metres per raster px at w = 1 (w scales it)
@@ -317,8 +319,7 @@ def draw_ground(
     if spec.w_visible is not None and spec.w_clip is not None:
         # Drop the leading samples that lie wholly before the nearest visible ground (w below
         # w_visible is never seen): usually that removes everything behind the clip line, so
-        # the strips need no clipping.
-        host_j = int(np.searchsorted(rel, 0))  # the Host's sample in the window
+        # the strips need no clipping. (host_j: the Host's sample in the window.)
         w_far = P[: host_j + 8, ::7, 2].max(axis=1).tolist()
         first = next((j for j, w in enumerate(w_far) if w > spec.w_visible), None)
         start = max(first - 1, 0) if first is not None else max(len(w_far) - 1, 0)
@@ -336,12 +337,13 @@ def draw_ground(
         F = _fixed(np.concatenate([P.reshape(-1, 3), dashes.reshape(-1, 3)]))
         right, left, shoulders, asphalt = F[_strip_index(len(P))]
         quads = list(F[P.shape[0] * 8 :].reshape(-1, 4, 2))
+    # Clipping can leave a strip nothing; a dash left keeps its 4 corners (wholly in front).
+    lines = [p for p in (right, left) if len(p) >= 3]
     for polys, colour in (
-        ([shoulders], look.shoulder_bgr),
-        ([asphalt], look.road_bgr),
-        ([right, left, *quads], look.marking_colour),
+        ([shoulders] if len(shoulders) >= 3 else [], look.shoulder_bgr),
+        ([asphalt] if len(asphalt) >= 3 else [], look.road_bgr),
+        (lines + quads, look.marking_colour),
     ):
-        polys = [p for p in polys if len(p) >= 3]  # clipping can leave nothing
         if polys:
             cv2.fillPoly(raster, polys, colour, cv2.LINE_8, SHIFT)
 
