@@ -1,5 +1,6 @@
-# The shipped five-indicator CNN: round 2's model (train_highways_r2.yaml) trained on for 20k +
-# 3k iterations on rounds 0, 2 and 3 with the paper5_edges set, which adds the distances to the
+# A five-indicator candidate (not shipped: models/README.md, History 6): round 2's model
+# (train_highways_r2.yaml) trained on for 20k + 3k iterations on rounds 0, 2 and 3 with the
+# paper5_edges set, which adds the distances to the
 # carriageway's two outer edges: the closed loop takes toMiddle from the nearer edge and the map
 # (docs/indicators.md, "toMiddle on wide roads").
 #   cosim train experiments/train_highways_edges.yaml --out runs/train_edges

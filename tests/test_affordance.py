@@ -123,7 +123,6 @@ def test_edge_distances_on_any_width() -> None:
     four = straight(4, 3.5)  # carriageway from d = -7 to +7
     truth = af.ground_truth(scene(car("host", 100, -5.25)), four)
     assert (truth.edge_l_m, truth.edge_r_m) == pytest.approx((12.25, 1.75))
-    assert af.carriageway_edges(four, 100.0) == pytest.approx((-7.0, 7.0))
     labels = af.labels(truth)
     assert (labels["edge_l"], labels["edge_r"]) == pytest.approx((12.25, 1.75))
     # Beyond the right edge: a negative distance, not a clipped one.

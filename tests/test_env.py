@@ -145,3 +145,14 @@ def test_an_oracle_environment_never_loads_torch() -> None:
         [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT
     )
     assert out.stdout.strip() == "False"
+
+
+def test_turning_round_ends_the_episode_as_wrong_way() -> None:
+    # From the right lane, slowly, full lock to the left: a U-turn well inside the road.
+    env = _make(laps=1.0, agents={"count": 0}, host={"start_lane": 0})
+    env.reset(seed=0)
+    turn = np.array([1.0, 0.05, 0.0], np.float32)
+    *_, terminated, truncated, info = _until_end(env, turn, steps=3000)
+    assert (terminated, truncated, info["end_reason"]) == (True, False, "wrong_way")
+    assert info["metrics"]["end_reason"] == "wrong_way"
+    env.close()

@@ -110,8 +110,8 @@ def test_an_edges_model_drives_with_to_middle_from_the_nearer_edge(
     tmp_path: Path, test_road: Road
 ) -> None:
     from cosim.perception.cnn import CnnEstimator
-    from cosim.perception.lateral import to_middle_from_edges
-    from cosim.sensing.affordance import carriageway_edges, ground_truth
+    from cosim.perception.lateral import map_edges, to_middle_from_edges
+    from cosim.sensing.affordance import ground_truth
 
     checkpoint = _checkpoint(
         tmp_path / "e.pt", "compact", [30, 40], "paper5_edges", widths=[8, 8, 8]
@@ -131,7 +131,7 @@ def test_an_edges_model_drives_with_to_middle_from_the_nearer_edge(
     five = estimator(snap, ground_truth(snap, road)).five
     v = estimator.predictor.predict(estimator.last_image)
     assert {"edge_l", "edge_r", "to_middle"} <= set(v)
-    want = to_middle_from_edges(v["edge_l"], v["edge_r"], *carriageway_edges(road, s))
+    want = to_middle_from_edges(v["edge_l"], v["edge_r"], v["to_middle"], *map_edges(road, s))
     assert five.to_middle_m == pytest.approx(want) and five.d1_m == pytest.approx(v["d1"])
 
 

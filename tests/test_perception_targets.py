@@ -161,7 +161,7 @@ def test_smae_of_an_edges_model_reports_the_fused_to_middle() -> None:
 
     rng = np.random.default_rng(1)
     n = 300
-    to_middle = rng.uniform(-6, 6, n)
+    to_middle = rng.uniform(-6, -3, n)  # the right lanes: the right edge 2-5 m away
     labels = {
         "angle": rng.uniform(-0.3, 0.3, n),
         "to_middle": to_middle,
@@ -169,9 +169,9 @@ def test_smae_of_an_edges_model_reports_the_fused_to_middle() -> None:
         "edge_r": 8.0 + to_middle,
         **{d: rng.uniform(0, 75, n) for d in ("d1", "d2", "d3")},
     }
-    outputs = T.encode(labels, "paper5_edges")
-    outputs[:, 1] = 0.5  # the direct head reads 0 m everywhere; the edges are right
+    # The direct head reads 1 m toward the middle everywhere; the edges are right.
+    outputs = T.encode({**labels, "to_middle": to_middle + 1.0}, "paper5_edges")
     result = smae(outputs, labels, "paper5_edges")
-    assert result["to_middle"] == pytest.approx(0.0, abs=1e-4)
-    assert result["to_middle_direct"] == pytest.approx(np.mean(np.abs(to_middle)), abs=1e-6)
+    assert result["to_middle_direct"] == pytest.approx(1.0, abs=1e-4)
+    assert result["to_middle"] < 0.05  # the direct head counts like an edge 8 m away
     assert result["edge_l"] == pytest.approx(0.0, abs=1e-4)

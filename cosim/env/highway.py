@@ -173,7 +173,7 @@ class HighwayEnv(gymnasium.Env):
         contact = damage > 0 and self.env_config.terminate_on_contact
         if contact:
             episode.stop("contact")
-        terminated = contact or end == "left_road"
+        terminated = contact or end in ("left_road", "wrong_way")
         truncated = episode.end is not None and not terminated
         episode.observe()
         obs, info = self._observation(), self._info()

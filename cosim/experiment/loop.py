@@ -14,6 +14,7 @@ result.
 
 from __future__ import annotations
 
+import math
 import time
 from pathlib import Path
 from typing import Protocol
@@ -39,6 +40,10 @@ from cosim.sim.state import HostCommand, Snapshot
 from cosim.units import KMH_PER_MPS
 
 LOST_MARGIN_M = 8.0  # the Host is lost once this far outside the carriageway
+# The Host has turned round once it heads more than 90° off the road's direction for this long
+# (a spin that ends facing the traffic: it would drive the loop backwards until the timeout).
+WRONG_WAY_RAD = math.pi / 2
+WRONG_WAY_S = 1.0
 
 
 class StepRecorder(Protocol):
@@ -118,6 +123,7 @@ class Episode:
         self.perceived: Perceived | None = None
         self._bridge = open_bridge(scene, recorder.path("sumo.log"), binding=binding)
         self._lanes: LaneLayout | None = None
+        self._wrong_way_s = 0.0  # how long the Host has headed against the road
 
     def __enter__(self) -> Episode:
         return self
@@ -182,8 +188,12 @@ class Episode:
         host = snap.host
         i = int(road.index(host.s_m))
         left, right = road.left_border_m[i], road.right_border_m[i]
+        wrong_way = abs(self.truth.five.angle_rad) > WRONG_WAY_RAD
+        self._wrong_way_s = self._wrong_way_s + cfg.step_s if wrong_way else 0.0
         if not right - LOST_MARGIN_M <= host.d_m <= left + LOST_MARGIN_M:
             self.end = "left_road"
+        elif self._wrong_way_s >= WRONG_WAY_S:
+            self.end = "wrong_way"
         elif cfg.duration_s is not None:
             if snap.t_s >= cfg.duration_s:
                 self.end = "duration"

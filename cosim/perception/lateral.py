@@ -43,6 +43,11 @@ DIRECT_AS_EDGE_M = 8.0
 STEADY_BEHIND_M = 5.0
 STEADY_AHEAD_M = 25.0
 STEADY_TOL_M = 0.3
+# m: the blend moves the network's own toMiddle by at most this much. The network's own error
+# on a wide road is a shrinkage toward the middle (up to ~0.75 m on average in the outer lanes
+# of four 4 m lanes), the safe side; an edge misread (the car yawed far off the road's
+# direction, a ramp's edge) can be metres, toward the road's edge.
+MAX_CORRECTION_M = 1.0
 
 
 class MapEdges(NamedTuple):
@@ -122,7 +127,8 @@ def to_middle_from_edges(
     w_r = math.exp((near - edge_r) / EDGE_SOFTMIN_M) if right_steady else 0.0
     w_d = math.exp((near - DIRECT_AS_EDGE_M) / EDGE_SOFTMIN_M)
     total = w_l * (left_d - edge_l) + w_r * (right_d + edge_r) + w_d * direct
-    return total / (w_l + w_r + w_d)
+    blend = total / (w_l + w_r + w_d)
+    return min(max(blend, direct - MAX_CORRECTION_M), direct + MAX_CORRECTION_M)
 
 
 def to_middle_from_edges_array(
@@ -140,5 +146,7 @@ def to_middle_from_edges_array(
     w_d = np.exp((near - DIRECT_AS_EDGE_M) / EDGE_SOFTMIN_M)
     from_left = np.asarray(left_d, np.float64) - edge_l
     from_right = np.asarray(right_d, np.float64) + edge_r
-    total = w_l * from_left + w_r * from_right + w_d * np.asarray(direct, np.float64)
-    return total / (w_l + w_r + w_d)
+    direct = np.asarray(direct, np.float64)
+    total = w_l * from_left + w_r * from_right + w_d * direct
+    blend = total / (w_l + w_r + w_d)
+    return np.clip(blend, direct - MAX_CORRECTION_M, direct + MAX_CORRECTION_M)

@@ -54,7 +54,10 @@ METRIC_COLUMNS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("damage_host", ("damage", "host")),
     ("damage_agents", ("damage", "agents")),
     ("laps", ("laps",)),
-    ("end_reason", ("end_reason",)),  # laps / route_end (finished), left_road, timeout, ...
+    (
+        "end_reason",
+        ("end_reason",),
+    ),  # laps / route_end (finished), left_road, wrong_way, timeout, ...
     ("mean_speed_kmh", ("mean_speed_kmh",)),
     ("wall_time_s", ("wall_time_s",)),
     ("sumo_warnings_host", ("sumo_warnings", "host")),  # SUMO's Host not where the Host is
