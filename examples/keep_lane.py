@@ -55,5 +55,5 @@ class DelayedTruth:
 
     def __call__(self, snap, truth) -> Perceived:
         self.frames.append((truth, snap.t_s))
-        (five, fourteen), t_s = self.frames[0]  # the oldest held: delay_frames ago
-        return Perceived(five, fourteen, t_s)
+        truth, t_s = self.frames[0]  # the oldest held: delay_frames ago
+        return Perceived(truth.five, truth.fourteen, t_s)
