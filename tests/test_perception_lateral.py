@@ -75,7 +75,7 @@ def test_array_form_matches_the_scalar_one() -> None:
 
 
 def test_map_edges_mark_a_lane_addition_as_moving() -> None:
-    # 3 lanes of 3.5 m for 300 m, then a fourth on the right (no taper).
+    # 3 lanes of 3.5 m for 300 m, then 4 (no taper): the edges step out by 1.75 m each.
     xy = np.stack([np.arange(0.0, 601.0), np.zeros(601)], axis=1)
     road = road_from_centreline(xy, lane_widths_m=(3.5,) * 4, closed=False)
     offsets, widths = road.lane_offsets_m.copy(), road.lane_widths_m.copy()
@@ -83,7 +83,16 @@ def test_map_edges_mark_a_lane_addition_as_moving() -> None:
     offsets[:300] = (-3.5, 0.0, 3.5, np.nan)
     widths[:300, 3] = np.nan
     count[:300] = 3
-    road = dataclasses.replace(road, lane_offsets_m=offsets, lane_widths_m=widths, lane_count=count)
+    right, left = road.right_border_m.copy(), road.left_border_m.copy()
+    right[:300], left[:300] = -5.25, 5.25
+    road = dataclasses.replace(
+        road,
+        lane_offsets_m=offsets,
+        lane_widths_m=widths,
+        lane_count=count,
+        right_border_m=right,
+        left_border_m=left,
+    )
     before = map_edges(road, 100.0)
     assert before.left_d - before.right_d == pytest.approx(10.5)
     assert before.right_steady and before.left_steady

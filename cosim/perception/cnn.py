@@ -157,13 +157,12 @@ class CnnEstimator:
         image = render(snap, self.road, self.camera)
         self.last_image = image
         v = self.predictor.predict(image)
-        if self.indicator_set == "paper5_edges":
-            edges = map_edges(self.road, snap.host.s_m)
-            to_middle = to_middle_from_edges(v["edge_l"], v["edge_r"], v["to_middle"], *edges)
+        if provides(self.indicator_set) == "paper5":
+            to_middle = v["to_middle"]
+            if self.indicator_set == "paper5_edges":
+                edges = map_edges(self.road, snap.host.s_m)
+                to_middle = to_middle_from_edges(v["edge_l"], v["edge_r"], to_middle, *edges)
             five = Indicators(v["angle"], to_middle, v["d1"], v["d2"], v["d3"])
-            return Perceived(five, None, snap.t_s)
-        if self.indicator_set == "paper5":
-            five = Indicators(v["angle"], v["to_middle"], v["d1"], v["d2"], v["d3"])
             return Perceived(five, None, snap.t_s)
         fourteen = DeepDrivingIndicators(*(v[name] for name in DEEPDRIVING14_NAMES))
         return Perceived(None, fourteen, snap.t_s)

@@ -87,11 +87,8 @@ def _table(road: Road) -> _EdgeTable:
     cached = _TABLES.get(road)
     if cached is not None:
         return cached
-    rows = np.arange(len(road.xy))
-    last = road.lane_count.astype(np.int64) - 1
-    # The outer edges of the rightmost (index 0) and leftmost lanes, as the labels define them.
-    right = road.lane_offsets_m[:, 0] - road.lane_widths_m[:, 0] / 2
-    left = road.lane_offsets_m[rows, last] + road.lane_widths_m[rows, last] / 2
+    # The Road's carriageway borders: the outer edges of the outermost lanes, as the labels'.
+    right, left = road.right_border_m, road.left_border_m
     table = _EdgeTable(
         right.tolist(),
         left.tolist(),
