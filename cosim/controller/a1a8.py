@@ -51,8 +51,10 @@ Readings of the paper, and what SUMO made us add (each addition names its parame
   ahead in the path widened by follow_margin_m: it keeps A6's brake = 1 an emergency. Without
   it the runs had no contacts either, but up to 306 steps of brake = 1 per lap and, once, a
   full brake in the 85 m hairpin that spun the car; with it, no Agent_State2 at all.
-- A5 TCS, A7 ABS: as printed. A6 BRAKE: as printed, brake = 1 in Agent_State2. As in TORCS's
-  bt robot (which A4-A7 come from) the throttle is released while braking.
+- A5 TCS: as printed. A7 ABS: as printed, on the slowest wheel instead of the average of the
+  four (addition, abs_wheel; docs/controller.md). A6 BRAKE: as printed, brake = 1 in
+  Agent_State2. As in TORCS's bt robot (which A4-A7 come from) the throttle is released while
+  braking.
 
 Parameters tried (runs in docs/controller.md): no value gave a contact on the test track (20
 Agents, seeds 0-9; 40 Agents with 1.25 x Table 1 noise, seeds 0-4); they differ in overtaking:
@@ -129,6 +131,9 @@ class A1A8Params:
     abs_speed_mps: float = 3.0  # m/s, the paper's ABSspeed
     abs_slip_mps: float = 2.0  # m/s, the paper's ABSslip
     abs_range_mps: float = 5.0  # m/s, the paper's ABSrange
+    # whose speed A7 compares with the car's: the "average" of the four wheels (the paper's) or
+    # the "slowest" wheel (addition: a rear wheel locked while braking in a turn spins the car)
+    abs_wheel: Literal["average", "slowest"] = "slowest"
     # A8 AGENTSTATE: its own parameters (cosim.controller.agentstate)
     a8: AgentParams = field(default_factory=AgentParams)
 
@@ -380,7 +385,8 @@ def decide(
     v_follow = min(v_follow, lane_end_speed(layout, layout.lane_of(ind.to_middle_m), v, p))
     allowed = allowed_speed(st.kappa_per_m, v_cap_mps, v_follow, p)
     accel_cmd = tcs(accel(v, allowed, car, car_params), car.driven_wheels_speed_mps, v, p)
-    brake_cmd = abs_filter(brake(v, allowed, agents.state), v, car.avg_wheels_speed_mps, p)
+    wheels = car.avg_wheels_speed_mps if p.abs_wheel == "average" else car.slowest_wheel_speed_mps
+    brake_cmd = abs_filter(brake(v, allowed, agents.state), v, wheels, p)
     if brake_cmd > 0.0:
         accel_cmd = 0.0
     changes = st.lane_changes + (target != st.target_lane)

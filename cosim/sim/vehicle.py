@@ -220,6 +220,12 @@ class CarState:
         return 0.25 * w * self.wheel_radius_m
 
     @property
+    def slowest_wheel_speed_mps(self) -> float:
+        """Circumferential speed of the slowest wheel: the first to lock under braking."""
+        w = min(self.omega_fl_radps, self.omega_fr_radps, self.omega_rl_radps, self.omega_rr_radps)
+        return w * self.wheel_radius_m
+
+    @property
     def rpm(self) -> float:
         return self.engine_rpm
 
