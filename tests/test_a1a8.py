@@ -248,15 +248,15 @@ def test_decide_chains_the_algorithms_and_returns_the_next_state() -> None:
     assert st.agent_state == 2 and cmd.brake == 1.0 and cmd.accel == 0.0
 
 
-def test_a7_watches_the_slowest_wheel_unless_asked_for_the_papers_average() -> None:
+def test_a7_watches_the_papers_average_or_if_asked_the_slowest_wheel() -> None:
     # One rear wheel locked at 20 m/s, the others rolling: the average slips 5 m/s, the locked
-    # wheel 20 m/s. A full brake (Agent_State2) is released on the slowest wheel (addition),
-    # kept at 1 - (5 - 2) / 5 on the paper's average.
+    # wheel 20 m/s. A full brake (Agent_State2) is kept at 1 - (5 - 2) / 5 on the paper's
+    # average and released on the slowest wheel (the option).
     car = dataclasses.replace(vehicle.initial_state(CAR, 0, 0, 0, 20.0), omega_rl_radps=0.0)
     assert car.slowest_wheel_speed_mps == 0.0
     assert car.avg_wheels_speed_mps == pytest.approx(15.0)
     blocked = (opp(7.0, 0.0, speed=5.0),)
-    for params, brake in ((P, 0.0), (dataclasses.replace(P, abs_wheel="average"), 0.4)):
+    for params, brake in ((P, 0.4), (dataclasses.replace(P, abs_wheel="slowest"), 0.0)):
         cmd, st = a1a8.decide(
             ind(d2=7, d1=5, d3=5), blocked, car, CAR, LAYOUT, 20.5, 0.0, A1A8State(), params
         )

@@ -51,10 +51,9 @@ Readings of the paper, and what SUMO made us add (each addition names its parame
   ahead in the path widened by follow_margin_m: it keeps A6's brake = 1 an emergency. Without
   it the runs had no contacts either, but up to 306 steps of brake = 1 per lap and, once, a
   full brake in the 85 m hairpin that spun the car; with it, no Agent_State2 at all.
-- A5 TCS: as printed. A7 ABS: as printed, on the slowest wheel instead of the average of the
-  four (addition, abs_wheel; docs/controller.md). A6 BRAKE: as printed, brake = 1 in
-  Agent_State2. As in TORCS's bt robot (which A4-A7 come from) the throttle is released while
-  braking.
+- A5 TCS, A7 ABS: as printed (A7 on the average of the four wheels; abs_wheel "slowest" is
+  an option, docs/controller.md). A6 BRAKE: as printed, brake = 1 in Agent_State2. As in
+  TORCS's bt robot (which A4-A7 come from) the throttle is released while braking.
 
 Parameters tried (runs in docs/controller.md): no value gave a contact on the test track (20
 Agents, seeds 0-9; 40 Agents with 1.25 x Table 1 noise, seeds 0-4); they differ in overtaking:
@@ -132,8 +131,8 @@ class A1A8Params:
     abs_slip_mps: float = 2.0  # m/s, the paper's ABSslip
     abs_range_mps: float = 5.0  # m/s, the paper's ABSrange
     # whose speed A7 compares with the car's: the "average" of the four wheels (the paper's) or
-    # the "slowest" wheel (addition: a rear wheel locked while braking in a turn spins the car)
-    abs_wheel: Literal["average", "slowest"] = "slowest"
+    # the "slowest" wheel (an option: no clear gain in the sweeps, docs/controller.md)
+    abs_wheel: Literal["average", "slowest"] = "average"
     # A8 AGENTSTATE: its own parameters (cosim.controller.agentstate)
     a8: AgentParams = field(default_factory=AgentParams)
 
