@@ -1,0 +1,18 @@
+# A five-indicator candidate: the shipped compact.pt (round 2, train_highways_r2.yaml) trained
+# on for 14k iterations in one step on rounds 0, 2, 3 and 4 (round 4: the large-yaw round,
+# collect_highways_dagger4.yaml), the paper's five indicators.
+#   cosim train experiments/train_highways_r4p5.yaml --out runs/train_hw4p5
+data: [data/hw0a, data/hw0b, data/hw2a, data/hw2b, data/hw3a, data/hw3b, data/hw4a, data/hw4b]
+model: compact
+model_kwargs: {widths: [16, 32, 48, 64, 64], stem: patch4}
+indicator_set: paper5
+init_from: runs/train_hw2/model.pt
+lr: 5.0e-4
+lr_gamma: 0.85
+lr_step_iters: 2000
+iters_scratch: 14000
+iters_finetune: 0
+val_fraction: 0.03
+val_every_iters: 2000
+checkpoint_every_iters: 1000
+num_threads: 1
