@@ -7,8 +7,8 @@ import math
 
 import pytest
 
-from cosim.controller import a1a8
-from cosim.controller.a1a8 import A1A8Params, A1A8State
+from cosim.controller import a1a8, a1a8_speed
+from cosim.controller.a1a8_config import A1A8Params, A1A8State
 from cosim.controller.agentstate import (
     AgentParams,
     agent_state,
@@ -137,60 +137,60 @@ def test_a3_blends_toward_the_agents_yaw_only_in_agent_state_3() -> None:
 # ---------------------------------------------------------------------- A4-A7
 def test_a4_full_throttle_below_the_allowed_speed_rpm_ratio_above() -> None:
     car = vehicle.initial_state(CAR, 0, 0, 0, 20.0)
-    assert a1a8.accel(15.0, 18.0, car, CAR) == 1.0
+    assert a1a8_speed.accel(15.0, 18.0, car, CAR) == 1.0
     expected = vehicle.rpm_for_speed(CAR, 18.0, car.gear) / car.rpm
-    assert a1a8.accel(20.0, 18.0, car, CAR) == pytest.approx(expected)
+    assert a1a8_speed.accel(20.0, 18.0, car, CAR) == pytest.approx(expected)
     assert expected < 1.0
 
 
 def test_a4_allowed_speed_from_the_estimated_curvature() -> None:
     st = A1A8State()
     # The road tangent (Angle + yaw) turns 0.1 rad over 10 m: curvature 0.01 1/m.
-    st = a1a8.road_curvature(ind(angle=0.0), 0.0, 10.0, 0.0, st, P)
-    st = a1a8.road_curvature(ind(angle=0.05), 0.05, 10.0, 1.0, st, P)
+    st = a1a8_speed.road_curvature(ind(angle=0.0), 0.0, 10.0, 0.0, st, P)
+    st = a1a8_speed.road_curvature(ind(angle=0.05), 0.05, 10.0, 1.0, st, P)
     assert st.kappa_per_m == pytest.approx(P.kappa_smoothing * 0.01)
-    same = a1a8.road_curvature(ind(angle=0.05), 0.05, 10.0, 1.0, st, P)  # a held frame
+    same = a1a8_speed.road_curvature(ind(angle=0.05), 0.05, 10.0, 1.0, st, P)  # a held frame
     assert same.kappa_per_m == st.kappa_per_m and same.travelled_m == pytest.approx(10.0)
-    bend = a1a8.allowed_speed(0.01, 30.0, math.inf, P)
+    bend = a1a8_speed.allowed_speed(0.01, 30.0, math.inf, P)
     assert bend == pytest.approx(math.sqrt(P.lateral_accel_mps2 / 0.01))
-    assert a1a8.allowed_speed(0.0, 20.5, math.inf, P) == 20.5
-    assert a1a8.allowed_speed(0.0, 20.5, 12.0, P) == 12.0
+    assert a1a8_speed.allowed_speed(0.0, 20.5, math.inf, P) == 20.5
+    assert a1a8_speed.allowed_speed(0.0, 20.5, 12.0, P) == 12.0
 
 
 def test_a4_following_speed_keeps_the_headway_gap() -> None:
     path = host_path(0.0, 0.0, W, A8)
     gap = P.follow_gap_m + 12.0 * P.follow_headway_s
     front = opp(gap + 4.5, 0.0, speed=12.0)
-    assert a1a8.following_speed((front,), path, 4.5, P) == pytest.approx(12.0)
-    assert a1a8.following_speed((), path, 4.5, P) == math.inf
+    assert a1a8_speed.following_speed((front,), path, 4.5, P) == pytest.approx(12.0)
+    assert a1a8_speed.following_speed((), path, 4.5, P) == math.inf
     stopped = dataclasses.replace(front, ds_m=5.0, speed_mps=0.0)
-    assert a1a8.following_speed((stopped,), path, 4.5, P) == 0.0
+    assert a1a8_speed.following_speed((stopped,), path, 4.5, P) == 0.0
     # A car drifting toward the Host's lane counts a margin before it enters the A8 path.
     near = opp(gap + 4.5, 2.6, speed=12.0)  # body edge 1.7 m left of the Host's centre
     assert not overlaps(near, *path)
-    assert a1a8.following_speed((near,), path, 4.5, P) == pytest.approx(12.0)
-    assert a1a8.following_speed((opp(gap + 4.5, 4.0, speed=5.0),), path, 4.5, P) == math.inf
+    assert a1a8_speed.following_speed((near,), path, 4.5, P) == pytest.approx(12.0)
+    assert a1a8_speed.following_speed((opp(gap + 4.5, 4.0, speed=5.0),), path, 4.5, P) == math.inf
     # A car alongside (|D_exact| < 4.5 m) is A3's, not a leader to follow.
-    assert a1a8.following_speed((opp(3.0, 1.5, speed=5.0),), path, 4.5, P) == math.inf
+    assert a1a8_speed.following_speed((opp(3.0, 1.5, speed=5.0),), path, 4.5, P) == math.inf
 
 
 def test_a5_cuts_the_throttle_as_slip_exceeds_tcs_slip() -> None:
-    assert a1a8.tcs(1.0, 11.9, 10.0, P) == 1.0
-    assert a1a8.tcs(1.0, 17.0, 10.0, P) == pytest.approx(1.0 - 5.0 / 10.0)
-    assert a1a8.tcs(0.3, 40.0, 10.0, P) == 0.0
+    assert a1a8_speed.tcs(1.0, 11.9, 10.0, P) == 1.0
+    assert a1a8_speed.tcs(1.0, 17.0, 10.0, P) == pytest.approx(1.0 - 5.0 / 10.0)
+    assert a1a8_speed.tcs(0.3, 40.0, 10.0, P) == 0.0
 
 
 def test_a6_brakes_above_the_allowed_speed_and_fully_in_agent_state_2() -> None:
-    assert a1a8.brake(15.0, 18.0, 1) == 0.0
-    assert a1a8.brake(18.5, 18.0, 0) == pytest.approx(0.5)
-    assert a1a8.brake(15.0, 18.0, 2) == 1.0
+    assert a1a8_speed.brake(15.0, 18.0, 1) == 0.0
+    assert a1a8_speed.brake(18.5, 18.0, 0) == pytest.approx(0.5)
+    assert a1a8_speed.brake(15.0, 18.0, 2) == 1.0
 
 
 def test_a7_releases_the_brake_as_slip_exceeds_abs_slip() -> None:
-    assert a1a8.abs_filter(1.0, 20.0, 18.5, P) == 1.0
-    assert a1a8.abs_filter(1.0, 20.0, 15.0, P) == pytest.approx(1.0 - 3.0 / 5.0)
-    assert a1a8.abs_filter(1.0, 20.0, 0.0, P) == 0.0
-    assert a1a8.abs_filter(1.0, 2.5, 0.0, P) == 1.0  # below ABSspeed: no ABS
+    assert a1a8_speed.abs_filter(1.0, 20.0, 18.5, P) == 1.0
+    assert a1a8_speed.abs_filter(1.0, 20.0, 15.0, P) == pytest.approx(1.0 - 3.0 / 5.0)
+    assert a1a8_speed.abs_filter(1.0, 20.0, 0.0, P) == 0.0
+    assert a1a8_speed.abs_filter(1.0, 2.5, 0.0, P) == 1.0  # below ABSspeed: no ABS
 
 
 # ---------------------------------------------------------------------- A8
@@ -296,10 +296,10 @@ def test_a2_leaves_a_lane_that_ends_and_never_enters_one() -> None:
 
 def test_a4_slows_to_stop_before_the_end_of_its_lane_when_it_cannot_leave() -> None:
     layout = _ending(0, 45.0)
-    v = a1a8.lane_end_speed(layout, 0, 20.0, P)
+    v = a1a8_speed.lane_end_speed(layout, 0, 20.0, P)
     assert v == pytest.approx(math.sqrt(2 * P.follow_decel_mps2 * (45.0 - P.lane_end_margin_m)))
-    assert a1a8.lane_end_speed(layout, 1, 20.0, P) == math.inf
-    assert a1a8.lane_end_speed(_ending(0, 45.0, count=1), 0, 20.0, P) == math.inf  # all end
+    assert a1a8_speed.lane_end_speed(layout, 1, 20.0, P) == math.inf
+    assert a1a8_speed.lane_end_speed(_ending(0, 45.0, count=1), 0, 20.0, P) == math.inf  # all end
 
 
 def test_the_target_lane_is_followed_by_its_position_where_a_lane_is_added_on_the_right() -> None:

@@ -5,7 +5,9 @@ cosim.sensing.affordance), the opponents sensor (cosim.sensing.opponents; A8 in
 cosim.controller.agentstate), the Host's own telemetry (longitudinal speed, rpm, gear, driven
 and mean wheel speeds, yaw) and the map's lane layout at the Host's position (Observation.lanes:
 lane_width / road_width of the paper are read from it).
-Each procedure is a pure function named after the paper's; `decide` chains them once a step.
+Each procedure is a pure function named after the paper's: A1-A3 here, A4-A7 in
+cosim.controller.a1a8_speed, the parameters and the state between decisions in
+cosim.controller.a1a8_config; `decide` chains them once a step.
 
 Readings of the paper, and what SUMO made us add (each addition names its parameter):
 
@@ -72,91 +74,32 @@ Agents, seeds 0-9; 40 Agents with 1.25 x Table 1 noise, seeds 0-4); they differ 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from typing import Literal
 
+from cosim.controller.a1a8_config import A1A8Params, A1A8State, replace_state
+from cosim.controller.a1a8_speed import (
+    abs_filter,
+    accel,
+    allowed_speed,
+    brake,
+    following_speed,
+    lane_end_reach,
+    lane_end_speed,
+    road_curvature,
+    tcs,
+)
 from cosim.controller.agentstate import (
     AgentAssessment,
-    AgentParams,
     assess,
     host_path,
     lane_is_free,
-    overlaps,
     slower_ahead_within,
 )
 from cosim.controller.base import LaneLayout, Observation
 from cosim.sensing.affordance import Indicators
 from cosim.sensing.opponents import Opponent
 from cosim.sim.state import HostCommand
-from cosim.sim.vehicle import CarParams, CarState, rpm_for_speed
+from cosim.sim.vehicle import CarParams, CarState
 from cosim.units import wrap_angle
-
-
-@dataclass(frozen=True)
-class A1A8Params:
-    # A1 STEER
-    road_width_margin_m: float = 1.0  # m added to the carriageway for road_width (13 = 3 x 4 + 1)
-    # A2 GETOFFSET
-    parms_m: float = 0.05  # m the offset moves per decision toward the overtaking lane
-    return_m: float = 0.03  # m per decision back toward the home lane ("slowly to zero")
-    blocked_d2_m: float = 10.0  # m, the paper's D2 < 10: the Host's lane is occupied
-    blocked_headway_s: float = 1.0  # s of Host speed added to blocked_d2_m (addition)
-    free_di_m: float = 10.0  # m, the paper's D1 > 10 / D3 > 10: that lane is free ahead
-    agent_side_frac: float = 0.375  # of the lane width: the paper's 1.5 m of a 4 m lane
-    rear_gap_m: float = 5.0  # m bumper gap to a car behind in the lane entered (addition)
-    rear_ttc_s: float = 3.0  # s of that car's closing speed added to rear_gap_m (addition)
-    home_lane: Literal["middle", "right"] = "right"  # where the offset returns (see docstring)
-    return_ahead_m: float = 40.0  # m, no return into a lane with a slower car this close ahead
-    # Lane drops and the ends of added lanes, from the map (addition; docs/controller.md):
-    lane_end_time_s: float = 8.0  # s of travel: a lane ending within this is left, not entered
-    lane_end_min_m: float = 80.0  # m, ... and within this at least, whatever the speed
-    lane_end_margin_m: float = 15.0  # m short of a lane's end where a Host with no room stops
-    # A3 FILTERS
-    near_gap_m: float = 1.0  # m edge to edge: an Agent alongside this close is "near"
-    parm1: float = 1.0  # weight of A1's steer
-    parm2: float = 0.5  # weight of the steer that turns the Host parallel to the Agent
-    # A4 ACCEL / ALLOWEDSPEED
-    lateral_accel_mps2: float = 5.0  # m/s^2 in a bend: about half the tyres' grip
-    kappa_baseline_m: float = 10.0  # m travelled between the tangent estimates differenced
-    kappa_smoothing: float = 0.3  # weight of a new curvature estimate (exponential average)
-    follow_decel_mps2: float = 2.5  # m/s^2 the following speed plans to brake with (addition)
-    follow_headway_s: float = 0.5  # s of time gap kept behind the front Agent (addition)
-    follow_gap_m: float = 2.0  # m bumper gap kept at equal speeds besides the headway
-    follow_margin_m: float = 0.5  # m added each side of the A8 path for following (addition)
-    # A5 TCS
-    tcs_slip_mps: float = 2.0  # m/s, the paper's TCSslip
-    tcs_range_mps: float = 10.0  # m/s, the paper's TCSrange
-    # A7 ABS
-    abs_speed_mps: float = 3.0  # m/s, the paper's ABSspeed
-    abs_slip_mps: float = 2.0  # m/s, the paper's ABSslip
-    abs_range_mps: float = 5.0  # m/s, the paper's ABSrange
-    # whose speed A7 compares with the car's: the "average" of the four wheels (the paper's) or
-    # the "slowest" wheel (an option: no clear gain in the sweeps, docs/controller.md)
-    abs_wheel: Literal["average", "slowest"] = "average"
-    # A8 AGENTSTATE: its own parameters (cosim.controller.agentstate)
-    a8: AgentParams = field(default_factory=AgentParams)
-
-
-@dataclass(frozen=True)
-class A1A8State:
-    offset_m: float = math.nan  # A2's lateral target, carriageway frame (+ left)
-    target_lane: int = -1  # SUMO lane index whose centre the offset moves to; -1: not yet set
-    target_centre_m: float = math.nan  # that lane's centre, to follow it where lanes renumber
-    returning: bool = False  # the target is the way home (return_m), not an overtake (parms_m)
-    tangent_rad: float = math.nan  # road tangent estimate at the last curvature update
-    travelled_m: float = 0.0  # since that estimate
-    kappa_per_m: float = 0.0  # smoothed curvature estimate
-    last_angle_rad: float = math.nan  # the last perceived Angle: a change = a new frame
-    last_t_s: float = math.nan
-    agent_state: int = 0  # the last A8 state (for logs)
-    lane_changes: int = 0  # lane changes A2 decided
-
-
-def _replace(st: A1A8State, **changes: object) -> A1A8State:
-    """dataclasses.replace for A1A8State (no __post_init__): its dict copied (8 -> 1.5 µs)."""
-    new = object.__new__(A1A8State)
-    new.__dict__.update(st.__dict__, **changes)
-    return new
 
 
 # ---------------------------------------------------------------------- A1, A3
@@ -252,104 +195,6 @@ def get_offset(
     return offset, target, returning
 
 
-# ---------------------------------------------------------------------- A4-A7
-def road_curvature(
-    ind: Indicators, yaw_rad: float, v_mps: float, dt_s: float, st: A1A8State, p: A1A8Params
-) -> A1A8State:
-    """The curvature ALLOWEDSPEED needs, from successive tangent estimates Angle + yaw."""
-    travelled = st.travelled_m + v_mps * dt_s
-    if ind.angle_rad == st.last_angle_rad:  # no new perception frame
-        return _replace(st, travelled_m=travelled)
-    tangent = wrap_angle(ind.angle_rad + yaw_rad)
-    st = _replace(st, last_angle_rad=ind.angle_rad, travelled_m=travelled)
-    if math.isnan(st.tangent_rad):
-        return _replace(st, tangent_rad=tangent, travelled_m=0.0)
-    if travelled < p.kappa_baseline_m:
-        return st
-    kappa = wrap_angle(tangent - st.tangent_rad) / travelled
-    smoothed = st.kappa_per_m + p.kappa_smoothing * (kappa - st.kappa_per_m)
-    return _replace(st, tangent_rad=tangent, travelled_m=0.0, kappa_per_m=smoothed)
-
-
-def following_speed(
-    readings: tuple[Opponent, ...], path: tuple[float, float], host_length_m: float, p: A1A8Params
-) -> float:
-    """Highest speed from which the Host can still match the speed of every Agent ahead (A8's
-    D_exact > 4.5 m; cars alongside are A3's) that reaches into its path widened by
-    follow_margin_m (addition: brake early and gently, so that A6's brake = 1 of Agent_State2
-    stays an emergency)."""
-    lo, hi = path[0] - p.follow_margin_m, path[1] + p.follow_margin_m
-    v = math.inf
-    for o in readings:
-        if o.ds_m > p.a8.side_ds_m and overlaps(o, lo, hi):
-            v = min(v, _matching_speed(o, host_length_m, p))
-    return v
-
-
-def _matching_speed(front: Opponent, host_length_m: float, p: A1A8Params) -> float:
-    gap = front.ds_m - 0.5 * (host_length_m + front.length_m) - p.follow_gap_m
-    b, h, va = p.follow_decel_mps2, p.follow_headway_s, max(0.0, front.speed_mps)
-    # v h + (v^2 - va^2) / (2 b) = gap  ->  v = b (-h + sqrt(h^2 + 2 (gap + va^2/(2b)) / b))
-    c = gap + va * va / (2.0 * b)
-    if c <= 0.0:
-        return 0.0
-    return b * (-h + math.sqrt(h * h + 2.0 * c / b))
-
-
-def lane_end_reach(v_mps: float, p: A1A8Params) -> float:
-    """m ahead within which a lane's end makes the Host leave it (or not enter it)."""
-    return max(p.lane_end_min_m, p.lane_end_time_s * v_mps)
-
-
-def lane_end_speed(layout: LaneLayout, lane: int, v_mps: float, p: A1A8Params) -> float:
-    """Highest speed that still stops lane_end_margin_m short of the end of `lane` (braking at
-    follow_decel_mps2), while it ends; inf when it goes on (addition)."""
-    if layout.goes_on(lane, lane_end_reach(v_mps, p)):
-        return math.inf
-    room = max(0.0, layout.end_m(lane) - p.lane_end_margin_m)
-    return math.sqrt(2.0 * p.follow_decel_mps2 * room)
-
-
-def allowed_speed(
-    kappa_per_m: float, v_cap_mps: float, v_follow_mps: float, p: A1A8Params
-) -> float:
-    """ALLOWEDSPEED (in A4): bend speed of the estimated curvature, the cap, the following."""
-    bend = math.sqrt(p.lateral_accel_mps2 / max(abs(kappa_per_m), 1e-9))
-    return min(v_cap_mps, bend, v_follow_mps)
-
-
-def accel(v_mps: float, allowed_mps: float, car: CarState, car_params: CarParams) -> float:
-    """ACCEL (Algorithm A4) before TCS: allowed_rpm / current_rpm in the current gear."""
-    if v_mps > allowed_mps:
-        return rpm_for_speed(car_params, allowed_mps, car.gear) / max(car.rpm, 1.0)
-    return 1.0
-
-
-def tcs(accel_cmd: float, driven_wheels_mps: float, v_mps: float, p: A1A8Params) -> float:
-    """TCS (Algorithm A5): cut the throttle as the driven wheels spin faster than the car."""
-    slip = driven_wheels_mps - v_mps
-    if slip > p.tcs_slip_mps:
-        accel_cmd -= min(accel_cmd, (slip - p.tcs_slip_mps) / p.tcs_range_mps)
-    return accel_cmd
-
-
-def brake(v_mps: float, allowed_mps: float, agent_state: int) -> float:
-    """BRAKE (Algorithm A6) before ABS."""
-    out = min(1.0, v_mps - allowed_mps) if v_mps > allowed_mps else 0.0
-    if agent_state == 2:
-        out = 1.0
-    return out
-
-
-def abs_filter(brake_cmd: float, v_mps: float, avg_wheels_mps: float, p: A1A8Params) -> float:
-    """ABS (Algorithm A7): release the brake as the wheels turn slower than the car."""
-    if v_mps > p.abs_speed_mps:
-        slip = v_mps - avg_wheels_mps
-        if slip > p.abs_slip_mps:
-            brake_cmd -= min(brake_cmd, (slip - p.abs_slip_mps) / p.abs_range_mps)
-    return brake_cmd
-
-
 # ---------------------------------------------------------------------- one decision
 def decide(
     ind: Indicators,
@@ -368,11 +213,11 @@ def decide(
     dt = 0.0 if math.isnan(st.last_t_s) else max(0.0, t_s - st.last_t_s)
     if st.target_lane < 0 or math.isnan(st.offset_m):
         lane = layout.lane_of(ind.to_middle_m)
-        st = _replace(st, target_lane=lane, offset_m=layout.offsets_m[lane])
+        st = replace_state(st, target_lane=lane, offset_m=layout.offsets_m[lane])
     elif st.target_centre_m == st.target_centre_m:  # (not NaN) where lanes renumber, follow it
         lane = layout.nearest(st.target_centre_m)
         if lane != st.target_lane:
-            st = _replace(st, target_lane=lane)
+            st = replace_state(st, target_lane=lane)
     path = host_path(ind.to_middle_m, st.offset_m, width, p.a8)
     agents = assess(readings, v, length, width, path, p.a8)
     offset, target, returning = get_offset(
@@ -389,7 +234,7 @@ def decide(
     if brake_cmd > 0.0:
         accel_cmd = 0.0
     changes = st.lane_changes + (target != st.target_lane)
-    st = _replace(
+    st = replace_state(
         st, offset_m=offset, target_lane=target, target_centre_m=layout.offsets_m[target],
         returning=returning, last_t_s=t_s, agent_state=agents.state, lane_changes=changes,
     )  # fmt: skip
@@ -414,19 +259,4 @@ class A1A8:
         )  # fmt: skip
 
 
-__all__ = [
-    "A1A8",
-    "A1A8Params",
-    "A1A8State",
-    "abs_filter",
-    "accel",
-    "allowed_speed",
-    "brake",
-    "decide",
-    "filters",
-    "following_speed",
-    "get_offset",
-    "road_curvature",
-    "steer",
-    "tcs",
-]
+__all__ = ["A1A8", "decide", "filters", "get_offset", "steer"]

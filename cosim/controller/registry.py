@@ -15,7 +15,8 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 from cosim.config.plugins import check_keywords, entry_of, instantiate, load_class, summary_of
-from cosim.controller.a1a8 import A1A8, A1A8Params
+from cosim.controller.a1a8 import A1A8
+from cosim.controller.a1a8_config import A1A8Params
 from cosim.controller.autopilot import Autopilot, AutopilotParams
 from cosim.controller.base import Driver
 from cosim.controller.deepdriving import DeepDriving, DeepDrivingParams

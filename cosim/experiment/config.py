@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from cosim.config.io import build, load_yaml, param, with_overrides
-from cosim.controller.a1a8 import A1A8Params
+from cosim.controller.a1a8_config import A1A8Params
 from cosim.controller.autopilot import AutopilotParams
 from cosim.controller.deepdriving import DeepDrivingParams
 from cosim.controller.perturb import PerturbParams
