@@ -22,12 +22,13 @@ from cosim.controller.base import LaneLayout
 from cosim.sensing.affordance import Indicators
 from cosim.sensing.opponents import Opponent
 from cosim.sim import vehicle
+from cosim.sim.car import CarParams
 
 P = A1A8Params()
 MIDDLE = A1A8Params(home_lane="middle")  # the paper's "offset goes to zero": the middle lane
 A8 = P.a8
 LAYOUT = LaneLayout.uniform(3, 4.0)  # lanes at d = -4 (0, right), 0 (1), +4 (2, left)
-CAR = vehicle.CarParams()
+CAR = CarParams()
 L, W = CAR.length_m, CAR.width_m
 
 

@@ -8,10 +8,9 @@ from itertools import pairwise
 import numpy as np
 import pytest
 
+from cosim.sim.car import CarParams, CarState
 from cosim.sim.state import HostCommand
 from cosim.sim.vehicle import (
-    CarParams,
-    CarState,
     gear_for_speed,
     initial_state,
     rpm_for_speed,

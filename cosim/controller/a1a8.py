@@ -97,8 +97,8 @@ from cosim.controller.agentstate import (
 from cosim.controller.base import LaneLayout, Observation
 from cosim.sensing.affordance import Indicators
 from cosim.sensing.opponents import Opponent
+from cosim.sim.car import CarParams, CarState
 from cosim.sim.state import HostCommand
-from cosim.sim.vehicle import CarParams, CarState
 from cosim.units import wrap_angle
 
 

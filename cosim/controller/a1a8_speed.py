@@ -14,7 +14,8 @@ from cosim.controller.agentstate import overlaps
 from cosim.controller.base import LaneLayout
 from cosim.sensing.affordance import Indicators
 from cosim.sensing.opponents import Opponent
-from cosim.sim.vehicle import CarParams, CarState, rpm_for_speed
+from cosim.sim.car import CarParams, CarState
+from cosim.sim.vehicle import rpm_for_speed
 from cosim.units import wrap_angle
 
 

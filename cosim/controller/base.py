@@ -18,8 +18,8 @@ from dataclasses import dataclass
 from typing import Any, Protocol
 
 from cosim.road.road import Road
+from cosim.sim.car import CarParams, CarState
 from cosim.sim.state import HostCommand, Snapshot
-from cosim.sim.vehicle import CarParams, CarState
 
 
 @dataclass(frozen=True)

@@ -20,7 +20,7 @@ from cosim.controller.registry import DRIVERS, check_driver_params, driver_entry
 from cosim.perception.registry import check_estimator_params, check_gives, estimator_entry
 from cosim.sensing.affordance import IndicatorNoise
 from cosim.sensing.opponents import OPPONENTS_RANGE_M, SensorNoise
-from cosim.sim.vehicle import CarParams
+from cosim.sim.car import CarParams
 
 DEFAULT_MIX = {"normal": 0.5, "aggressive": 0.2, "slow": 0.1, "zigzag": 0.2}
 MAX_SPEED_KMH = 400.0  # any speed a car on these roads could be asked for

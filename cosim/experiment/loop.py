@@ -36,6 +36,7 @@ from cosim.road.road import Road
 from cosim.sensing.affordance import GroundTruth, ground_truth
 from cosim.sensing.opponents import opponents
 from cosim.sim import vehicle
+from cosim.sim.car import CarState
 from cosim.sim.state import HostCommand, Snapshot
 from cosim.units import KMH_PER_MPS
 
@@ -55,7 +56,7 @@ class StepRecorder(Protocol):
         ...
 
     def record(
-        self, snap: Snapshot, truth: GroundTruth, car: vehicle.CarState, command: HostCommand
+        self, snap: Snapshot, truth: GroundTruth, car: CarState, command: HostCommand
     ) -> None:
         """One step: the Snapshot after it, its ground truth and the command that led to it."""
         ...
@@ -91,7 +92,7 @@ class DynamicError:
         return {k: v / max(self.steps, 1) for k, v in self.sums.items()}
 
 
-def _pose(car: vehicle.CarState) -> HostPose:
+def _pose(car: CarState) -> HostPose:
     return HostPose(car.x_m, car.y_m, car.yaw_rad, car.ground_speed_mps)
 
 

@@ -21,6 +21,7 @@ from cosim.road.build import road_from_net
 from cosim.road.net import RouteError, resolve_network
 from cosim.road.road import Road
 from cosim.sim import vehicle
+from cosim.sim.car import CarState
 from cosim.sim.traffic import AgentPlacement, assign_profiles, load_profiles, place_agents
 from cosim.units import G_MPS2, KMH_PER_MPS
 
@@ -135,7 +136,7 @@ def open_bridge(scene: Scene, log_path: str | Path | None = None, **overrides) -
     return Bridge(scene.net_path, scene.road, **(options | overrides))
 
 
-def initial_car(scene: Scene) -> vehicle.CarState:
+def initial_car(scene: Scene) -> CarState:
     """The Host's car in its start lane, heading along the road, at its start speed."""
     road, host, cfg = scene.road, scene.host, scene.config
     offsets, _ = road.lanes_at(host.s_m)
