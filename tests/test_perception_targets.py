@@ -175,3 +175,30 @@ def test_smae_of_an_edges_model_reports_the_fused_to_middle() -> None:
     assert result["to_middle_direct"] == pytest.approx(1.0, abs=1e-4)
     assert result["to_middle"] < 0.05  # the direct head counts like an edge 8 m away
     assert result["edge_l"] == pytest.approx(0.0, abs=1e-4)
+
+
+def test_smae_by_traffic_splits_the_frames_with_a_car_ahead_in_a_neighbour_lane() -> None:
+    from cosim.perception.training.evaluate import smae_by_traffic, smae_markdown
+
+    # D1 / D3 of 0 m: no lane on that side, not a car; 75 m: nothing within range.
+    d1 = np.array([0.0, 20.0, 75.0, 75.0, 40.0])
+    d3 = np.array([75.0, 75.0, 0.0, 5.0, 75.0])
+    labels = {
+        "angle": np.zeros(5),
+        "to_middle": np.zeros(5),
+        "d1": d1,
+        "d2": np.full(5, 75.0),
+        "d3": d3,
+        "track": np.array(["a"] * 5),  # other label columns come along, unread
+    }
+    beside = np.array([False, True, False, True, False])
+    outputs = T.encode({**labels, "to_middle": np.where(beside, 1.0, 0.0)}, "paper5")
+    groups = smae_by_traffic(outputs, labels, "paper5")
+    assert groups["neighbour_car"]["frames"] == 2
+    assert groups["no_neighbour_car"]["frames"] == 3
+    assert groups["neighbour_car"]["to_middle"] == pytest.approx(1.0, abs=1e-4)
+    assert groups["no_neighbour_car"]["to_middle"] == pytest.approx(0.0, abs=1e-4)
+    table = smae_markdown(
+        {"by_traffic": groups, **{n: 0.0 for n in ("angle", "to_middle", "d1", "d2", "d3")}}, "m"
+    )
+    assert "| with such a car | 2 | 0.000 | 1.000 |" in table

@@ -33,6 +33,11 @@ PAPER_TABLE1: dict[str, dict[str, float]] = {
     "GoogLeNet+": {"angle": 0.029, "to_middle": 0.347, "d1": 6.055, "d2": 3.155, "d3": 5.450},
 }
 ROW_TITLES = {"angle": "Angle", "to_middle": "toMiddle", "d1": "D1", "d2": "D2", "d3": "D3"}
+# m: a car this close ahead in a lane beside the Host's hides that side's markings; there the
+# shipped five-indicator CNN's toMiddle error was 2-4x its error elsewhere (models/README.md)
+NEIGHBOUR_CAR_M = 30.0
+NO_LANE_M = 0.5  # m: D1 / D3 read 0 where there is no lane on that side (sensing.affordance)
+TRAFFIC_GROUPS = ("neighbour_car", "no_neighbour_car")
 
 
 def run_model(
@@ -80,6 +85,27 @@ def smae(
     return result
 
 
+def neighbour_car(labels: Mapping[str, np.ndarray]) -> np.ndarray:
+    """(N,) bool: a car within NEIGHBOUR_CAR_M ahead in a lane beside the Host's (D1 or D3)."""
+    d1, d3 = (np.asarray(labels[n], dtype=np.float64) for n in ("d1", "d3"))
+    return ((d1 > NO_LANE_M) & (d1 < NEIGHBOUR_CAR_M)) | ((d3 > NO_LANE_M) & (d3 < NEIGHBOUR_CAR_M))
+
+
+def smae_by_traffic(
+    outputs: np.ndarray, labels: Mapping[str, np.ndarray], indicator_set: str
+) -> dict[str, dict[str, Any]]:
+    """sMAE of the paper's five (None where the set has none) in the frames with a car ahead
+    in a neighbour lane (TRAFFIC_GROUPS[0]) and in the others, each with its frame count."""
+    beside = neighbour_car(labels)
+    groups: dict[str, dict[str, Any]] = {}
+    for name, mask in zip(TRAFFIC_GROUPS, (beside, ~beside), strict=True):
+        count = int(mask.sum())
+        part = {k: np.asarray(v)[mask] for k, v in labels.items()}
+        errors = smae(outputs[mask], part, indicator_set) if count else {}
+        groups[name] = {"frames": count} | {n: errors.get(n) for n in PAPER5_NAMES}
+    return groups
+
+
 def smae_markdown(
     result: Mapping[str, Any], model_title: str, indicator_set: str = "paper5"
 ) -> str:
@@ -106,6 +132,21 @@ def smae_markdown(
         extra.append("to_middle_direct")
     for name in extra:
         lines.append(f"| {name} | {fmt(result[name])} | {dashes} |")
+    traffic = result.get("by_traffic")
+    if traffic:
+        lines += [
+            "",
+            f"By traffic (a car within {NEIGHBOUR_CAR_M:g} m ahead in a neighbour lane):",
+            "",
+        ]
+        lines += [
+            "| traffic | frames | " + " | ".join(ROW_TITLES.values()) + " |",
+            "|---|---|" + "---|" * 5,
+        ]
+        for name, title in zip(TRAFFIC_GROUPS, ("with such a car", "without"), strict=True):
+            g = traffic[name]
+            cells = " | ".join(fmt(g[n]) for n in PAPER5_NAMES)
+            lines.append(f"| {title} | {g['frames']} | {cells} |")
     fps = result.get("frames_per_s")
     if fps:
         lines += [
@@ -168,6 +209,7 @@ def evaluate(
     outputs = run_model(model, dataset, batch_size=batch_size, device=dev)
     elapsed_s = time.perf_counter() - t0
     result: dict[str, Any] = smae(outputs, dataset.labels, meta["indicator_set"])
+    result["by_traffic"] = smae_by_traffic(outputs, dataset.labels, meta["indicator_set"])
     result |= {
         "frames": len(dataset),
         "frames_per_s": len(dataset) / elapsed_s if elapsed_s > 0 else None,
