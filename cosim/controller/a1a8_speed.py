@@ -107,10 +107,11 @@ def brake(v_mps: float, allowed_mps: float, agent_state: int) -> float:
     return out
 
 
-def abs_filter(brake_cmd: float, v_mps: float, avg_wheels_mps: float, p: A1A8Params) -> float:
-    """ABS (Algorithm A7): release the brake as the wheels turn slower than the car."""
+def abs_filter(brake_cmd: float, v_mps: float, wheels_mps: float, p: A1A8Params) -> float:
+    """ABS (Algorithm A7): release the brake as the wheels turn slower than the car
+    (wheels_mps: the four wheels' mean, the paper's, or the slowest wheel; p.abs_wheel)."""
     if v_mps > p.abs_speed_mps:
-        slip = v_mps - avg_wheels_mps
+        slip = v_mps - wheels_mps
         if slip > p.abs_slip_mps:
             brake_cmd -= min(brake_cmd, (slip - p.abs_slip_mps) / p.abs_range_mps)
     return brake_cmd

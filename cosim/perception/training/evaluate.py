@@ -138,8 +138,6 @@ def smae_markdown(
             "",
             f"By traffic (a car within {NEIGHBOUR_CAR_M:g} m ahead in a neighbour lane):",
             "",
-        ]
-        lines += [
             "| traffic | frames | " + " | ".join(ROW_TITLES.values()) + " |",
             "|---|---|" + "---|" * 5,
         ]
