@@ -31,6 +31,11 @@ position onto. Keeping that first part right is what keeps SUMO's Host where the
   (sumo_nets/test, e2): moving the Host across lanes by the difference of its positions on two
   lanes is a jump of that much. In such a step the bridge puts the Host on the lane SUMO would
   map it onto, at its new place there, instead of moving it by moveToXY (`_align_host_lane`);
+  so too where its front is on the border of two lanes (within LANE_TIE_M), where SUMO's
+  choice of lane can differ from ours;
+- a front point beyond the end of its lane and before the start of the next (outside the
+  corner their polylines make) is on no lane for moveToXY: it is moved on into the next lane
+  by that gap, a few cm (`_across_lane_end`);
 - a lane that ends without a connection (a lane drop, an acceleration lane) cannot carry the
   Host past its end: SUMO stops it there ("emergency stop ... no connection to the next edge").
   Near such an end the Host is moved onto the nearest lane that goes on.
@@ -52,6 +57,7 @@ from typing import Literal
 import libsumo
 import numpy as np
 
+from cosim.road.lane_shape import LaneShape, lane_shape
 from cosim.road.road import Road
 from cosim.sim.damage import ContactTracker
 from cosim.sim.state import Snapshot, VehicleState, vehicle_state
@@ -70,11 +76,16 @@ MOVE_MATCH_RADIUS_M = 5.0
 # heading than in the last step is 0.09 m): this much closer to its lane's side than its last
 # step's sideways move predicts, the lane it maps onto is checked.
 LANE_SWITCH_MARGIN_M = 0.3
-POSITION_EPS_M = 0.1  # SUMO's POSITION_EPS: a mapped lane position stays this short of the end
-# m of lane around the Host's lane position searched for its place on a neighbouring lane: the
-# positions of one place differ by at most 8.7 m between neighbours on the shipped nets, and
-# the Host moves 1.3 m a step at most (40 m/s)
-LOCATE_WINDOW_M = 30.0
+# m; where the Host's front is this close to as near one lane as its neighbour (by our shapes),
+# the bridge places it itself: SUMO's own choice there can differ from ours, and a Host mapped
+# onto the other lane is moved by the difference of its positions on the two (3.4 m measured,
+# test_4lane); adjacent lanes' polylines put their common border up to ~3 cm apart in bends
+LANE_TIE_M = 0.1
+# m a front point beyond a lane's end but before the next lane's start (the gap outside a
+# polyline's corner) is moved on into the next lane: moveToXY maps such a point onto no lane
+# (off the network for a step, measured at a junction of external/highway_loop)
+CORNER_NUDGE_M = 0.005
+CORNER_GAP_MAX_M = 0.5  # m; a larger gap is not a corner's (the Host is off the road)
 
 
 class SimulationError(RuntimeError):
@@ -134,40 +145,6 @@ class HostSpec:
     max_decel_mps2: float = 9.81  # the hardest the Host's car can brake (tyre friction mu * g)
 
 
-@dataclass(frozen=True, eq=False)
-class _LaneShape:
-    """A SUMO lane's geometry, for mapping a point onto it as moveToXY does."""
-
-    start: np.ndarray  # (n, 2) segment starts
-    seg: np.ndarray  # (n, 2) segment vectors
-    seg_len2: np.ndarray  # (n,) squared segment lengths (> 0)
-    cum: np.ndarray  # (n,) geometric offset of each segment's start
-    factor: float  # geometric length / SUMO length: lane position = offset / factor
-    length_m: float
-    width_m: float
-    goes_on: bool  # the lane has a connection at its end
-
-    def locate(self, x: float, y: float, near_pos_m: float) -> tuple[float, float, float]:
-        """(distance, SUMO lane position, lateral offset + left) of a point on this lane, within
-        LOCATE_WINDOW_M of lane position near_pos_m (the nearest point of the whole lane, as
-        SUMO maps it, for a point beside the lane there)."""
-        offset = near_pos_m * self.factor
-        a, b = np.searchsorted(self.cum, (offset - LOCATE_WINDOW_M, offset + LOCATE_WINDOW_M))
-        a = max(int(a) - 1, 0)
-        b = max(int(b), a + 1)
-        start, seg, seg_len2 = self.start[a:b], self.seg[a:b], self.seg_len2[a:b]
-        rel = np.array((x, y)) - start
-        t = np.clip((rel * seg).sum(1) / seg_len2, 0.0, 1.0)
-        gap = rel - seg * t[:, None]
-        dist2 = (gap * gap).sum(1)
-        i = int(dist2.argmin())
-        dist = math.sqrt(float(dist2[i]))
-        offset = float(self.cum[a + i] + t[i] * math.sqrt(float(seg_len2[i])))
-        pos = min(max(offset / self.factor, 0.0), self.length_m - POSITION_EPS_M)
-        cross = float(seg[i, 0] * gap[i, 1] - seg[i, 1] * gap[i, 0])
-        return dist, pos, math.copysign(dist, cross)
-
-
 class Bridge:
     """A SUMO session (context manager). `start()` inserts everyone; `step()` advances it."""
 
@@ -222,8 +199,9 @@ class Bridge:
         self._host_lateral_step = 0.0  # its change in the last step, on the same lane
         self._host_front: tuple[float, float] | None = None  # the front bumper last pushed
         self._host_route_edge = ""  # the first edge of the route the Host was last given
-        self._shapes: dict[str, _LaneShape] = {}
-        self._host_here: _LaneShape | None = None  # the shape of _host_lane
+        self._shapes: dict[str, LaneShape] = {}
+        self._host_here: LaneShape | None = None  # the shape of _host_lane
+        self._sumo_dt = step_s
 
     # ------------------------------------------------------------------ lifecycle
     def __enter__(self) -> Bridge:
@@ -273,6 +251,7 @@ class Bridge:
             args += ["--lateral-resolution", f"{self.lateral_resolution_m:g}"]
         self._connect(args)
         self._get = _vehicle_getters(self._sumo)
+        self._sumo_dt = self._sumo.simulation.getDeltaT()  # s, SUMO's step (whole ms)
         self._open = True
         try:
             self._insert(host_pose)
@@ -383,18 +362,9 @@ class Bridge:
     def step(self, host_pose: HostPose | None) -> Snapshot:
         """Push the Host's pose, advance SUMO one step and read the scene."""
         sumo = self._sumo
-        vehicle = sumo.vehicle
         try:
             if host_pose is not None and self.host is not None:
-                fx, fy = front_from_centre(
-                    host_pose.x_m, host_pose.y_m, host_pose.yaw_rad, self.host.length_m
-                )
-                vehicle.setSpeed(HOST_ID, host_pose.speed_mps)  # what followers react to
-                angle = sumo_angle_from_yaw(host_pose.yaw_rad)
-                if not self._align_host_lane(fx, fy, host_pose.speed_mps):
-                    vehicle.moveToXY(HOST_ID, "", -1, fx, fy, angle, 2, MOVE_MATCH_RADIUS_M)
-                self._host_front = (fx, fy)
-                self._host_pose = host_pose
+                self._push_host(host_pose)
             sumo.simulationStep()
             self._step += 1
             collisions = [(c.collider, c.victim) for c in sumo.simulation.getCollisions()]
@@ -404,23 +374,53 @@ class Bridge:
         except self._errors as error:
             raise SimulationError(_reason(error)) from None
 
-    def _shape(self, lane_id: str) -> _LaneShape:
+    def _push_host(self, host_pose: HostPose) -> None:
+        """The Host's pose and speed to SUMO, for the coming step."""
+        vehicle = self._sumo.vehicle
+        fx, fy = front_from_centre(
+            host_pose.x_m, host_pose.y_m, host_pose.yaw_rad, self.host.length_m
+        )
+        vehicle.setSpeed(HOST_ID, host_pose.speed_mps)  # what followers react to
+        angle = sumo_angle_from_yaw(host_pose.yaw_rad)
+        if not self._align_host_lane(fx, fy, host_pose.speed_mps):
+            mx, my = self._across_lane_end(fx, fy, host_pose.speed_mps)
+            vehicle.moveToXY(HOST_ID, "", -1, mx, my, angle, 2, MOVE_MATCH_RADIUS_M)
+        self._host_front = (fx, fy)
+        self._host_pose = host_pose
+
+    def _shape(self, lane_id: str) -> LaneShape:
         shape = self._shapes.get(lane_id)
         if shape is None:
             lane = self._sumo.lane
-            xy = np.array(lane.getShape(lane_id), dtype=float)[:, :2]
-            seg = np.diff(xy, axis=0)
-            seg_len2 = (seg * seg).sum(1)
-            keep = seg_len2 > 1e-12
-            start, seg, seg_len2 = xy[:-1][keep], seg[keep], seg_len2[keep]
-            seg_len = np.sqrt(seg_len2)
-            cum = np.concatenate([[0.0], np.cumsum(seg_len)[:-1]])
-            length = lane.getLength(lane_id)
-            shape = self._shapes[lane_id] = _LaneShape(
-                start, seg, seg_len2, cum, max(POSITION_EPS_M, float(seg_len.sum())) / length,
-                length, lane.getWidth(lane_id), bool(lane.getLinks(lane_id)),
-            )  # fmt: skip
+            # a link is (lane, ..., via, ...): the via lane (a junction's internal lane) first
+            ahead = tuple(link[4] or link[0] for link in lane.getLinks(lane_id))
+            shape = self._shapes[lane_id] = lane_shape(
+                np.array(lane.getShape(lane_id), dtype=float),
+                lane.getLength(lane_id),
+                lane.getWidth(lane_id),
+                ahead,
+            )
         return shape
+
+    def _across_lane_end(self, fx: float, fy: float, speed_mps: float) -> tuple[float, float]:
+        """The front point to give moveToXY: (fx, fy), or, where it lies in the gap outside the
+        corner between the Host's lane and the next (beyond the one's end, before the other's
+        start), that point moved on into the next lane by the gap (a few cm)."""
+        here = self._host_here
+        if here is None or not here.next_lanes:
+            return fx, fy
+        if self._host_lane_pos + 2.0 * speed_mps * self.step_s < here.length_m:
+            return fx, fy  # the end is not within reach this step
+        if here.past_end_m(fx, fy) <= 0.0:
+            return fx, fy
+        ahead = min(
+            (self._shape(ln) for ln in here.next_lanes), key=lambda s: abs(s.before_start_m(fx, fy))
+        )
+        gap = ahead.before_start_m(fx, fy)
+        if not 0.0 < gap < CORNER_GAP_MAX_M:
+            return fx, fy
+        ux, uy = ahead.start_direction()
+        return fx + (gap + CORNER_NUDGE_M) * ux, fy + (gap + CORNER_NUDGE_M) * uy
 
     def _align_host_lane(self, fx: float, fy: float, speed_mps: float) -> bool:
         """Before the step: if the Host's new front (fx, fy) lies nearer another lane of the
@@ -428,7 +428,9 @@ class Bridge:
         differ in length), or its lane ends within reach without a connection, put it on that
         lane (the nearest that goes on, near such an end) at the new front's place there, and
         return True: that step has no moveToXY, which would count the lateral move from the
-        new lane's centre as driven (a 2.5 m "jump" at a lane change in a bend, measured)."""
+        new lane's centre as driven (a 2.5 m "jump" at a lane change in a bend, measured).
+        A front on the border of its lane and the neighbour's (LANE_TIE_M) is placed so too,
+        on the nearer of the two."""
         here, previous = self._host_here, self._host_front
         if here is None or previous is None:
             return False  # not on a lane yet, or off the network
@@ -453,11 +455,15 @@ class Bridge:
         near = self._host_lane_pos
         located = {ln: self._shape(ln).locate(fx, fy, near) for ln in lanes}
         target = min(lanes, key=lambda ln: located[ln][0])
-        if target == lane_id:
+        # on the border between the two (within LANE_TIE_M), placed here even on its own lane
+        tie = len(lanes) == 2 and abs(located[lanes[0]][0] - located[lanes[1]][0]) < LANE_TIE_M
+        if target == lane_id and not (tie and not near_dead_end):
             return False
         _, pos, lateral = located[target]
         try:
-            self._sumo.vehicle.moveTo(HOST_ID, target, pos)
+            # SUMO moves the Host on by its speed in the step after a moveTo (not after a
+            # moveToXY): placed that much short, it ends the step where its front is
+            self._sumo.vehicle.moveTo(HOST_ID, target, max(pos - speed_mps * self._sumo_dt, 0.0))
         except self._refused:
             return False  # a junction lane whose way on is not on the Host's route: SUMO maps it
         self._sumo.vehicle.setLateralLanePosition(HOST_ID, lateral)
@@ -539,9 +545,16 @@ class Bridge:
         self._host_s = s
         return vehicle_state(HOST_ID, x, y, yaw, speed, length, width, edge, lane_index, s, d)
 
-    def bare_step(self) -> None:
-        """One SUMO step and nothing else: the physical floor the benchmarks compare with."""
-        self._sumo.simulationStep()
+    def bare_step(self, host_pose: HostPose | None = None) -> None:
+        """One SUMO step and nothing read back: the floor the benchmarks compare with. With
+        `host_pose`, the Host is pushed first as `step` pushes it (the floor of a step that
+        moves the Host); the scene's Snapshot is not updated either way."""
+        try:
+            if host_pose is not None and self.host is not None:
+                self._push_host(host_pose)
+            self._sumo.simulationStep()
+        except self._errors as error:
+            raise SimulationError(_reason(error)) from None
 
 
 def _vehicle_getters(sumo) -> tuple:
