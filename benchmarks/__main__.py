@@ -212,17 +212,26 @@ PARTS = {
 
 
 def targets(results: dict) -> list[str]:
-    """The issue's targets as measured in this run (those of the parts that ran)."""
+    """The targets as measured in this run (those of the parts that ran), each with the floor
+    under it measured beside it."""
+    from benchmarks.closed_loop_bench import FLOOR
+
     lines = []
     loop = (results.get("closed_loop") or {}).get("rows", {})
     cnn = loop.get("loop, CNN 15 Hz, opencv")
     if cnn:
         lines.append(f"CNN loop / bare SUMO: {cnn['cpu_x_bare']:.2f} CPU, "
                      f"{cnn['wall_x_bare']:.2f} wall (target <= 2.5)")  # fmt: skip
+    floor = loop.get(FLOOR)
+    if floor:
+        lines.append(f"  its floor, SUMO + camera + CNN at 15 Hz: {floor['cpu_x_bare']:.2f} CPU, "
+                     f"{floor['wall_x_bare']:.2f} wall")  # fmt: skip
     for row in (results.get("bridge") or {}).get("rows", []):
         if row["agents"] == 20:
             lines.append(f"bridge / bare SUMO, 20 Agents: {row['cpu_ratio']:.2f} CPU, "
                          f"{row['wall_ratio']:.2f} wall (target <= 1.3)")  # fmt: skip
+            lines.append(f"  its floor, the Host pushed and nothing read: "
+                         f"{row['push_cpu_ratio']:.2f} CPU, {row['push_wall_ratio']:.2f} wall")  # fmt: skip
     if "bridge step" in loop:
         lines.append(f"bridge / bare SUMO in the closed-loop part: "
                      f"{loop['bridge step']['cpu_x_bare']:.2f} CPU")  # fmt: skip

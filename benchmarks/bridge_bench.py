@@ -1,11 +1,12 @@
 """The bridge's per-step cost (Host push + SUMO step + snapshot + contact check) against bare
-SUMO stepping of the same scene, measured in one run, for 0, 20, 40 and 80 agents.
+SUMO stepping of the same scene, measured in one run, for 0, 20, 40 and 80 agents; and the
+floor under it: SUMO's step after the Host's push alone (moveToXY, setSpeed; nothing read).
 
     python -m benchmarks.bridge_bench [--steps 600] [--repeats 7] [--json out.json]
 
 Blocks of bare steps and bridge steps alternate in one SUMO session, so both see the same
 traffic and the same machine load; every figure is the median over the blocks, the ratio the
-median of each bridge block's to the bare block after it. Costs are wall-clock time and this
+median of each bridge block's (and each push-only block's) to the bare block after it. Costs are wall-clock time and this
 process's CPU time (time.process_time), the better estimate on a busy machine.
 """
 
@@ -37,6 +38,7 @@ def measure(agents: int, steps: int, repeats: int, lateral_resolution_m: float) 
 
     bare: dict[str, list[float]] = {"wall": [], "cpu": []}
     bridged: dict[str, list[float]] = {"wall": [], "cpu": []}
+    pushed: dict[str, list[float]] = {"wall": [], "cpu": []}
 
     def block(samples: dict[str, list[float]], fn, items) -> None:
         t0, c0 = time.perf_counter(), time.process_time()
@@ -54,25 +56,35 @@ def measure(agents: int, steps: int, repeats: int, lateral_resolution_m: float) 
             poses = [pose(s + speed * cfg.step_s * (k + 1)) for k in range(steps)]
             block(bridged, bridge.step, poses)
             s += speed * cfg.step_s * steps
+            poses = [pose(s + speed * cfg.step_s * (k + 1)) for k in range(steps)]
+            block(pushed, bridge.bare_step, poses)
+            s += speed * cfg.step_s * steps
             block(bare, lambda _: bridge.bare_step(), range(steps))
             s += speed * cfg.step_s * steps  # the Host stood still in SUMO: jump it on
     out: dict[str, float] = {"agents": agents}
     for clock in ("wall", "cpu"):
         out[f"bare_{clock}_us"] = statistics.median(bare[clock]) * 1e6
         out[f"bridge_{clock}_us"] = statistics.median(bridged[clock]) * 1e6
+        out[f"push_{clock}_us"] = statistics.median(pushed[clock]) * 1e6
         ratios = [r / b for r, b in zip(bridged[clock], bare[clock])]
         out[f"{clock}_ratio"] = statistics.median(ratios)
+        floors = [r / b for r, b in zip(pushed[clock], bare[clock])]
+        out[f"push_{clock}_ratio"] = statistics.median(floors)
     return out
 
 
 def report(rows: list[dict]) -> None:
-    print("bridge step vs bare SUMO (µs per 1/30 s step; ratio: median over block pairs)")
-    print(f"{'agents':>8}{'bare':>8}{'bridge':>8}{'ratio':>7}{'CPU bare':>10}{'bridge':>8}"
-          f"{'ratio':>7}")  # fmt: skip
+    print("bridge step vs bare SUMO (µs per 1/30 s step; ratio: median over block pairs); "
+          "push only: the Host pushed, nothing read (the bridge step's floor)")  # fmt: skip
+    print(f"{'':>8}{'wall µs':>24}{'× bare':>16}{'CPU µs':>24}{'× bare':>16}")
+    print(f"{'agents':>8}{'bare':>8}{'push':>8}{'bridge':>8}{'push':>8}{'bridge':>8}"
+          f"{'bare':>8}{'push':>8}{'bridge':>8}{'push':>8}{'bridge':>8}")  # fmt: skip
     for r in rows:
-        print(f"{r['agents']:>8}{r['bare_wall_us']:>8.0f}{r['bridge_wall_us']:>8.0f}"
-              f"{r['wall_ratio']:>7.2f}{r['bare_cpu_us']:>10.0f}{r['bridge_cpu_us']:>8.0f}"
-              f"{r['cpu_ratio']:>7.2f}")  # fmt: skip
+        cells = [f"{r['agents']:>8}"]
+        for clock in ("wall", "cpu"):
+            cells += [f"{r[f'{k}_{clock}_us']:>8.0f}" for k in ("bare", "push", "bridge")]
+            cells += [f"{r[f'push_{clock}_ratio']:>8.2f}", f"{r[f'{clock}_ratio']:>8.2f}"]
+        print("".join(cells))
 
 
 def main() -> None:

@@ -2,9 +2,11 @@
 
     python -m benchmarks.closed_loop_bench [--seconds 20] [--repeats 5] [--json out.json]
 
-Rows: bare SUMO steps, bridge steps (Host pushed, snapshot, contacts), the whole loop with
-oracle perception, and with the shipped CNN at 15 Hz (SUMO at 30 Hz) on each runtime
-(`perception.runtime`: opencv on its ONNX export, torch on the checkpoint). One repeat runs
+Rows: bare SUMO steps, bridge steps (Host pushed, snapshot, contacts), the loop's floor (SUMO
+steps with the Host pushed and the camera + CNN at 15 Hz, nothing else: what no loop goes
+below), the whole loop with oracle perception, and with the shipped CNN at 15 Hz (SUMO at
+30 Hz) on each runtime (`perception.runtime`: opencv on its ONNX export, torch on the
+checkpoint). One repeat runs
 every row once, in an order that alternates between repeats, each right after a block of bare
 steps of the same scene: a row's ratio is to that block (the bridge's to the bare steps of its
 own session), and the median over repeats is reported. On a busy machine the speed of a core
@@ -32,6 +34,9 @@ from cosim.paths import REPO_ROOT
 
 SHIPPED = REPO_ROOT / "models" / "compact.pt"
 STEP_S = 1 / 30
+# The row of what no CNN loop can go below: SUMO's step with the Host pushed, and a frame
+# rendered and inferred at the perception's rate; nothing else (no snapshot, control, car).
+FLOOR = "floor: SUMO + camera + CNN"
 
 
 class NullRecorder:
@@ -71,9 +76,13 @@ def loop_cost(overrides: list[str], seconds: float) -> dict:
     }
 
 
-def sumo_costs(agents: int, steps: int, bridged: bool = True) -> dict[str, dict[str, float]]:
+def sumo_costs(
+    agents: int, steps: int, bridged: bool = True, checkpoint: Path | None = None
+) -> dict[str, dict[str, float]]:
     """Bare SUMO steps, after bridge steps of the same session when `bridged` (wall and CPU
-    µs per step). The scene's traffic settles for 30 steps first."""
+    µs per step); with `checkpoint`, first the loop's floor (FLOOR): bare steps with the Host
+    pushed, and a camera frame rendered and run through the CNN (OpenCV) at the perception's
+    rate, of a Snapshot taken before the block. The scene's traffic settles for 30 steps."""
     cfg = config_from_dict({}, [f"agents.count={agents}"])
     scene = prepare(cfg)
     car = initial_car(scene)
@@ -97,6 +106,23 @@ def sumo_costs(agents: int, steps: int, bridged: bool = True) -> dict[str, dict[
         bridge.start(HostPose(car.x_m, car.y_m, car.yaw_rad, car.ground_speed_mps))
         for _ in range(30):
             bridge.bare_step()
+        if checkpoint is not None:
+            from cosim.perception.cnn import checkpoint_camera, load_predictor
+            from cosim.render import render
+
+            predictor = load_predictor(checkpoint)
+            camera = checkpoint_camera(predictor.meta, checkpoint)
+            snap = bridge.step(pose(s))
+            every = max(1, round(1.0 / (cfg.perception.rate_hz * cfg.step_s)))
+            poses = [pose(s + v * cfg.step_s * (k + 1)) for k in range(steps)]
+
+            def floor_step(k: int) -> None:
+                bridge.bare_step(poses[k])
+                if k % every == 0:
+                    predictor.predict(render(snap, road, camera))
+
+            out[FLOOR] = timed(floor_step, range(steps))
+            s += v * cfg.step_s * steps
         if bridged:
             poses = [pose(s + v * cfg.step_s * (k + 1)) for k in range(steps)]
             out["bridge step"] = timed(bridge.step, poses)
@@ -131,9 +157,11 @@ def exported_shipped(folder: Path) -> Path | None:
 
 
 def run(seconds: float, repeats: int, agents: int = 20) -> dict:
+    import cv2
     import torch
 
     torch.set_num_threads(1)  # one core, as the target says
+    cv2.setNumThreads(1)  # as the run loop sets it (the floor row runs outside the loop)
     samples: dict[str, dict[str, list[float]]] = {}
     setup: dict[str, list[float]] = {}
     with tempfile.TemporaryDirectory() as tmp:
@@ -150,6 +178,9 @@ def run(seconds: float, repeats: int, agents: int = 20) -> dict:
             names = list(loops) if r % 2 == 0 else list(reversed(loops))
             ratios = {"bare SUMO": costs["bare SUMO"], "bridge step": costs["bridge step"]}
             bares = {"bridge step": costs["bare SUMO"], "bare SUMO": costs["bare SUMO"]}
+            if checkpoint is not None:
+                floor = sumo_costs(agents, steps, bridged=False, checkpoint=checkpoint)
+                ratios[FLOOR], bares[FLOOR] = floor[FLOOR], floor["bare SUMO"]
             for name in names:
                 bares[name] = sumo_costs(agents, steps, bridged=False)["bare SUMO"]
                 cost = loop_cost(loops[name], seconds)
