@@ -74,7 +74,7 @@ def measure(agents: int, steps: int, repeats: int, lateral_resolution_m: float) 
 
 
 def report(rows: list[dict]) -> None:
-    print("bridge step vs bare SUMO (µs per 1/30 s step; ratio: median over block pairs); "
+    print("bridge step vs bare SUMO (µs per 0.033 s step; ratio: median over block pairs); "
           "push only: the Host pushed, nothing read (the bridge step's floor)")  # fmt: skip
     print(f"{'':>8}{'wall µs':>24}{'× bare':>16}{'CPU µs':>24}{'× bare':>16}")
     print(f"{'agents':>8}{'bare':>8}{'push':>8}{'bridge':>8}{'push':>8}{'bridge':>8}"

@@ -33,7 +33,7 @@ from cosim.experiment.scene import initial_car, open_bridge, prepare
 from cosim.paths import REPO_ROOT
 
 SHIPPED = REPO_ROOT / "models" / "compact.pt"
-STEP_S = 1 / 30
+STEP_S = 0.033  # the default step_s
 # The row of what no CNN loop can go below: SUMO's step with the Host pushed, and a frame
 # rendered and inferred at the perception's rate; nothing else (no snapshot, control, car).
 FLOOR = "floor: SUMO + camera + CNN"

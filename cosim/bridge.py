@@ -201,7 +201,6 @@ class Bridge:
         self._host_route_edge = ""  # the first edge of the route the Host was last given
         self._shapes: dict[str, LaneShape] = {}
         self._host_here: LaneShape | None = None  # the shape of _host_lane
-        self._sumo_dt = step_s
 
     # ------------------------------------------------------------------ lifecycle
     def __enter__(self) -> Bridge:
@@ -251,8 +250,14 @@ class Bridge:
             args += ["--lateral-resolution", f"{self.lateral_resolution_m:g}"]
         self._connect(args)
         self._get = _vehicle_getters(self._sumo)
-        self._sumo_dt = self._sumo.simulation.getDeltaT()  # s, SUMO's step (whole ms)
         self._open = True
+        sumo_dt = self._sumo.simulation.getDeltaT()  # s; SUMO's clock counts whole ms
+        if abs(sumo_dt - self.step_s) > 1e-9:
+            self.close()
+            raise SimulationError(
+                f"SUMO steps {sumo_dt:g} s where the step is {self.step_s:g} s: a step must be "
+                "a whole number of milliseconds"
+            )
         try:
             self._insert(host_pose)
             snap = self.step(host_pose)
@@ -463,7 +468,7 @@ class Bridge:
         try:
             # SUMO moves the Host on by its speed in the step after a moveTo (not after a
             # moveToXY): placed that much short, it ends the step where its front is
-            self._sumo.vehicle.moveTo(HOST_ID, target, max(pos - speed_mps * self._sumo_dt, 0.0))
+            self._sumo.vehicle.moveTo(HOST_ID, target, max(pos - speed_mps * self.step_s, 0.0))
         except self._refused:
             return False  # a junction lane whose way on is not on the Host's route: SUMO maps it
         self._sumo.vehicle.setLateralLanePosition(HOST_ID, lateral)

@@ -114,7 +114,7 @@ DEFAULT_SCENARIOS = {
 class CollectConfig:
     tracks: tuple[str, ...] = param(TRAINING_TRACKS, "networks to drive (track names or paths)")
     scenarios: dict[str, ScenarioConfig] = param(DEFAULT_SCENARIOS, "name -> scenario")
-    frame_every: int = param(2, "SUMO steps between frames (1 = every 1/30 s)", min=1)
+    frame_every: int = param(2, "SUMO steps between frames (1 = every step, 0.033 s)", min=1)
     camera: CameraConfig = param(CameraConfig(width_px=140, height_px=105), "the Host camera")
     randomise: bool = param(True, "a new random appearance per episode (training)")
     appearance_period_s: float = param(

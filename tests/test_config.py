@@ -35,6 +35,8 @@ def test_yaml_file_holds_only_differences(tmp_path) -> None:
         ({"laps": -1}, "laps: expected a value >= 0"),
         ({"output": {"video": "yes"}}, "output.video: expected bool"),
         ({"host": {"car": {"gear_ratios": [1, "x"]}}}, "host.car.gear_ratios[1]: expected float"),
+        # SUMO's clock counts whole ms: at 1/30 s it would step 0.033 s, its cars 1 % slow
+        ({"step_s": 1 / 30}, "step_s: 0.0333333 s is not a whole number of milliseconds"),
     ],
 )
 def test_errors_name_the_key_path(data, message) -> None:

@@ -62,7 +62,7 @@ Agents, seeds 0-9; 40 Agents with 1.25 x Table 1 noise, seeds 0-4); they differ 
 
 | parameter | tried | chosen | why |
 |---|---|---|---|
-| parms_m (per 1/30 s) | 0.03, 0.05, 0.1 | 0.05 | 1.5 m/s: a 4 m change in ~3 s |
+| parms_m (per 0.033 s step) | 0.03, 0.05, 0.1 | 0.05 | 1.5 m/s: a 4 m change in ~3 s |
 | return_m | 0.02, 0.03, 0.05 | 0.03 | back more slowly than out, as "slowly" asks |
 | parm1, parm2 | (0.5, 1), (1, 0.5), (1, 1) | 1, 0.5 | same runs; keeps A1's authority in bends |
 | blocked_headway_s | 0 (paper), 0.5, 1, 1.5 | 1.0 | 0: 1 lane change per lap, 59.8 km/h |

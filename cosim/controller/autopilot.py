@@ -55,7 +55,7 @@ class AutopilotParams:
     stanley_gain: float = 1.0  # 1/s: lateral error -> steering (Stanley's k)
     stanley_soft_mps: float = 3.0  # m/s added to the speed in Stanley's term: calm at low speed
     lateral_rate_mps: float = 1.0  # m/s, how fast the lateral target moves in a lane change
-    period_s: float = 1 / 30  # s between decisions (the run sets it to the step)
+    period_s: float = 0.033  # s between decisions (the run sets it to the step)
     lateral_accel_mps2: float = 3.0  # m/s^2, bend speed limit sqrt(a / curvature): comfortable
     accel_mps2: float = 2.0  # m/s^2, IDM maximum acceleration
     comfort_decel_mps2: float = 3.0  # m/s^2, IDM comfortable deceleration

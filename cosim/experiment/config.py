@@ -191,7 +191,11 @@ class RunConfig:
         None, "s of simulated time; when set it ends the run instead of laps", min=0, max=1e6
     )
     step_s: float = param(
-        1 / 30, "s per SUMO step (TORCS image rate in the paper: 30 Hz)", min=1e-3, max=1
+        0.033,
+        "s per SUMO step, a whole number of ms (SUMO's clock); 30.3 Hz: TORCS's 30 Hz images "
+        "in the paper",
+        min=1e-3,
+        max=1,
     )
     seed: int = param(
         0, "seeds SUMO, the agents' placement and every random choice", min=0, max=MAX_SEED
@@ -209,6 +213,12 @@ class RunConfig:
             check_gives(self.perception.kind, self.controller.reads)
         except ValueError as error:
             raise ValueError(f"perception.kind: {error}") from None
+        if abs(self.step_s * 1000.0 - round(self.step_s * 1000.0)) > 1e-6:
+            raise ValueError(
+                f"step_s: {self.step_s:g} s is not a whole number of milliseconds, SUMO's time "
+                f"resolution (SUMO would step {round(self.step_s * 1000.0) / 1000.0:g} s while "
+                "the Host's car model steps the value given): use e.g. 0.033 or 0.034"
+            )
         step_hz = 1.0 / self.step_s
         if self.perception.rate_hz > step_hz * (1 + 1e-9):
             raise ValueError(

@@ -42,7 +42,9 @@ class RateLimited:
         self._last: Perceived | None = None
 
     def observe(self, snap: Snapshot, truth: GroundTruth) -> Perceived:
-        # A small tolerance: 1/15 s is not a multiple of the float 1/30 s.
+        # A small tolerance: a period of a whole number of steps is not one in floats. Where
+        # it is not a whole number of steps (1/15 s on 0.033 s steps), frames come on the
+        # first step at or after their time: every second step, and a third now and then.
         t = snap.t_s
         if self._last is None or t >= self._next_t_s - 1e-6:
             first = self._last is None
