@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from itertools import pairwise
 
@@ -18,14 +19,14 @@ from cosim.sim.vehicle import (
 )
 
 P = CarParams()
-DT = 1.0 / 30.0
+DT = 0.033  # s, the default step
 G = 9.81
 
 
-def _run(s: CarState, cmd: HostCommand, t_s: float) -> list[CarState]:
+def _run(s: CarState, cmd: HostCommand, t_s: float, p: CarParams = P) -> list[CarState]:
     out = []
     for _ in range(round(t_s / DT)):
-        s = step(P, s, cmd, DT)
+        s = step(p, s, cmd, DT)
         out.append(s)
     return out
 
@@ -48,11 +49,25 @@ def _fit_circle_radius(xy: np.ndarray) -> float:
 
 def test_full_brake_without_abs_locks_wheels_then_stops():
     states = _run(initial_state(P, 0.0, 0.0, 0.0, 25.0), HostCommand(brake=1.0), 6.0)
-    first = states[: round(0.5 / DT)]
+    first = states[: round(1.0 / DT)]  # the fronts lock at once, the rears within ~0.8 s
+    assert first[3].omega_fl_radps == 0.0 and first[3].omega_rl_radps > 0.0
     assert any(s.avg_wheels_speed_mps < 1.0 and s.speed_mps > 10.0 for s in first)
     # A7's quantity is far above ABSslip = 2 m/s while locked.
     assert max(s.speed_mps - s.avg_wheels_speed_mps for s in states) > 15.0
     assert abs(states[-1].speed_mps) < 0.05
+
+
+def test_hard_braking_in_a_gentle_bend_does_not_spin_the_car():
+    """The brake balance locks the front first: at 20 m/s, brake 0.65 with steer -0.1 (the
+    controller's braking in a bend that began a traced spin) keeps the car pointing ahead;
+    with the rear over-braked (front share 0.68) the same command spun it."""
+    cmd = HostCommand(steer=-0.1, brake=0.65)
+    states = _run(initial_state(P, 0.0, 0.0, 0.0, 20.0), cmd, 1.5)
+    assert max(abs(s.yaw_rate_radps) for s in states) < 0.3
+    assert abs(states[-1].vy_mps) < 0.5
+    rear_heavy = dataclasses.replace(P, brake_front_share=0.68)
+    spun = _run(initial_state(rear_heavy, 0.0, 0.0, 0.0, 20.0), cmd, 1.5, rear_heavy)
+    assert max(abs(s.yaw_rate_radps) for s in spun) > 0.5
 
 
 def test_full_throttle_first_gear_from_rest_spins_driven_wheels():
@@ -152,7 +167,7 @@ def test_frames_centre_round_trip_and_yaw_wrap():
 def test_substep_makes_the_result_independent_of_the_caller_step():
     def end(dt: float) -> CarState:
         s = initial_state(P, 0.0, 0.0, 0.0, 15.0)
-        for _ in range(round(3.0 / dt)):
+        for _ in range(round(3.3 / dt)):  # 3.3 s: a whole number of either step
             s = step(P, s, HostCommand(steer=0.2, accel=0.5), dt)
         return s
 

@@ -126,7 +126,12 @@ class CarParams:
         6000.0, "all four wheels at brake = 1: enough to lock them", min=0, max=100_000
     )
     brake_front_share: float = param(
-        0.68, "front bias: rear stays below its grip at moderate brake", min=0, max=1
+        0.75,
+        "front bias, above the front axle's share of the load when braking at mu g (0.73): "
+        "the front locks first, so braking hard in a bend does not spin the car (at 0.68 the "
+        "rear locked first: brake 0.65 with steer -0.1 at 20 m/s spun it)",
+        min=0,
+        max=1,
     )
     drag_area_m2: float = param(0.66, "Cd 0.30 x frontal area 2.2 m^2", min=0, max=20)
     air_density_kgpm3: float = param(1.2, "sea level", min=0, max=5)
