@@ -231,7 +231,8 @@ def targets(results: dict) -> list[str]:
             lines.append(f"bridge / bare SUMO, 20 Agents: {row['cpu_ratio']:.2f} CPU, "
                          f"{row['wall_ratio']:.2f} wall (target <= 1.3)")  # fmt: skip
             lines.append(f"  its floor, the Host pushed and nothing read: "
-                         f"{row['push_cpu_ratio']:.2f} CPU, {row['push_wall_ratio']:.2f} wall")  # fmt: skip
+                         f"{row['push_cpu_ratio']:.2f} CPU, "
+                         f"{row['push_wall_ratio']:.2f} wall")  # fmt: skip
     if "bridge step" in loop:
         lines.append(f"bridge / bare SUMO in the closed-loop part: "
                      f"{loop['bridge step']['cpu_x_bare']:.2f} CPU")  # fmt: skip

@@ -6,8 +6,9 @@ floor under it: SUMO's step after the Host's push alone (moveToXY, setSpeed; not
 
 Blocks of bare steps and bridge steps alternate in one SUMO session, so both see the same
 traffic and the same machine load; every figure is the median over the blocks, the ratio the
-median of each bridge block's (and each push-only block's) to the bare block after it. Costs are wall-clock time and this
-process's CPU time (time.process_time), the better estimate on a busy machine.
+median of each bridge block's (and each push-only block's) to the bare block after it. Costs
+are wall-clock time and this process's CPU time (time.process_time), the better estimate on a
+busy machine.
 """
 
 from __future__ import annotations
