@@ -1,4 +1,5 @@
-"""The only module that talks to SUMO: start it, insert the cars, push the Host, read the scene.
+"""The only module that imports SUMO's bindings: start SUMO, insert the cars, push the Host, read
+the scene (cosim.sim.host_placement places the Host through the binding it is handed).
 
 It also chooses the binding. `binding="libsumo"` (the default) runs SUMO in this process, the
 fast way, one simulation per process. TraCI talks to a SUMO process instead: `gui=True` starts
@@ -19,26 +20,10 @@ warned about (`warn`, never `teleport`), the minimum gap does not count as conta
 (mingap-factor 0), nobody teleports (time-to-teleport -1), and the sublane model is on so that
 lateral wandering (lcSigma) and lateral gaps to a Host that straddles a lane are modelled.
 
-The Host is placed by moveToXY, which SUMO applies in two parts: during the step it first moves
-the Host along its current lane by the route distance to the new position (what the collision
-check and the "implied speed" sanity check see), then puts it on the lane it mapped the
-position onto. Keeping that first part right is what keeps SUMO's Host where the Host is:
-- its route runs once ahead (never the repeated loop the Agents get): a position behind the
-  current one then has no route distance and the Host is not moved, where on a repeated route
-  SUMO measured it to the next lap (warnings of a lap-length jump);
-- lanes of one edge share a nominal length but not a geometric one, so where an edge mixes a
-  straight and a bend one place has lane positions up to 8.7 m apart on neighbouring lanes
-  (sumo_nets/test, e2): moving the Host across lanes by the difference of its positions on two
-  lanes is a jump of that much. In such a step the bridge puts the Host on the lane SUMO would
-  map it onto, at its new place there, instead of moving it by moveToXY (`_align_host_lane`);
-  so too where its front is on the border of two lanes (within LANE_TIE_M), where SUMO's
-  choice of lane can differ from ours;
-- a front point beyond the end of its lane and before the start of the next (outside the
-  corner their polylines make) is on no lane for moveToXY: it is moved on into the next lane
-  by that gap, a few cm (`_across_lane_end`);
-- a lane that ends without a connection (a lane drop, an acceleration lane) cannot carry the
-  Host past its end: SUMO stops it there ("emergency stop ... no connection to the next edge").
-  Near such an end the Host is moved onto the nearest lane that goes on.
+Where SUMO has the Host (moveToXY, and the cases where the bridge places it itself) is
+cosim.sim.host_placement. Its route runs once ahead (never the repeated loop the Agents get):
+a position behind the current one then has no route distance and the Host is not moved, where
+on a repeated route SUMO measured it to the next lap (warnings of a lap-length jump).
 """
 
 from __future__ import annotations
@@ -55,37 +40,14 @@ from pathlib import Path
 from typing import Literal
 
 import libsumo
-import numpy as np
 
-from cosim.road.lane_shape import LaneShape, lane_shape
 from cosim.road.road import Road
 from cosim.sim.damage import ContactTracker
+from cosim.sim.host_placement import HOST_ID, HostPlacement
 from cosim.sim.state import Snapshot, VehicleState, vehicle_state
 from cosim.sim.traffic import AgentPlacement, vehicle_size, vtypes_xml
 
-HOST_ID = "host"
 TAU = math.tau
-# m, moveToXY's search radius for the lane to map the Host onto. SUMO's default of 100 m makes
-# it look at every lane in that radius (measured: 140-165 µs a call); a Host on the road is
-# within ~2 m of a lane centreline, and 5 m costs 75-105 µs on nets with 1 m chords. SUMO
-# walks the whole shape of each lane in range, so the cost goes with their points: ~35 µs on
-# the shipped nets' 2.6-4.9 m chords (sumo_nets/README.md). Beyond the radius, keepRoute=2
-# places the car off the network, where the run ends anyway (it left the road).
-MOVE_MATCH_RADIUS_M = 5.0
-# m; the Host's front turns away sideways by less than this in one step (at 20 m/s, 8 deg more
-# heading than in the last step is 0.09 m): this much closer to its lane's side than its last
-# step's sideways move predicts, the lane it maps onto is checked.
-LANE_SWITCH_MARGIN_M = 0.3
-# m; where the Host's front is this close to as near one lane as its neighbour (by our shapes),
-# the bridge places it itself: SUMO's own choice there can differ from ours, and a Host mapped
-# onto the other lane is moved by the difference of its positions on the two (3.4 m measured,
-# test_4lane); adjacent lanes' polylines put their common border up to ~3 cm apart in bends
-LANE_TIE_M = 0.1
-# m a front point beyond a lane's end but before the next lane's start (the gap outside a
-# polyline's corner) is moved on into the next lane: moveToXY maps such a point onto no lane
-# (off the network for a step, measured at a junction of external/highway_loop)
-CORNER_NUDGE_M = 0.005
-CORNER_GAP_MAX_M = 0.5  # m; a larger gap is not a corner's (the Host is off the road)
 
 
 class SimulationError(RuntimeError):
@@ -192,15 +154,8 @@ class Bridge:
         self._host_pose: HostPose | None = None
         self._respawn: dict[str, AgentPlacement] = {}
         self._lanes: dict[str, tuple[str, int, object]] = {}
-        # The Host as SUMO has it after the last step: lane, lane position (front), lateral.
-        self._host_lane = ""
-        self._host_lane_pos = 0.0
-        self._host_lateral = 0.0
-        self._host_lateral_step = 0.0  # its change in the last step, on the same lane
-        self._host_front: tuple[float, float] | None = None  # the front bumper last pushed
+        self._placement: HostPlacement | None = None  # where SUMO has the Host, once started
         self._host_route_edge = ""  # the first edge of the route the Host was last given
-        self._shapes: dict[str, LaneShape] = {}
-        self._host_here: LaneShape | None = None  # the shape of _host_lane
 
     # ------------------------------------------------------------------ lifecycle
     def __enter__(self) -> Bridge:
@@ -257,6 +212,10 @@ class Bridge:
             raise SimulationError(
                 f"SUMO steps {sumo_dt:g} s where the step is {self.step_s:g} s: a step must be "
                 "a whole number of milliseconds"
+            )
+        if self.host is not None:
+            self._placement = HostPlacement(
+                self._sumo, length_m=self.host.length_m, step_s=self.step_s, refused=self._refused
             )
         try:
             self._insert(host_pose)
@@ -381,98 +340,12 @@ class Bridge:
 
     def _push_host(self, host_pose: HostPose) -> None:
         """The Host's pose and speed to SUMO, for the coming step."""
-        vehicle = self._sumo.vehicle
         fx, fy = front_from_centre(
             host_pose.x_m, host_pose.y_m, host_pose.yaw_rad, self.host.length_m
         )
-        vehicle.setSpeed(HOST_ID, host_pose.speed_mps)  # what followers react to
         angle = sumo_angle_from_yaw(host_pose.yaw_rad)
-        if not self._align_host_lane(fx, fy, host_pose.speed_mps):
-            mx, my = self._across_lane_end(fx, fy, host_pose.speed_mps)
-            vehicle.moveToXY(HOST_ID, "", -1, mx, my, angle, 2, MOVE_MATCH_RADIUS_M)
-        self._host_front = (fx, fy)
+        self._placement.push(fx, fy, angle, host_pose.speed_mps)
         self._host_pose = host_pose
-
-    def _shape(self, lane_id: str) -> LaneShape:
-        shape = self._shapes.get(lane_id)
-        if shape is None:
-            lane = self._sumo.lane
-            # a link is (lane, ..., via, ...): the via lane (a junction's internal lane) first
-            ahead = tuple(link[4] or link[0] for link in lane.getLinks(lane_id))
-            shape = self._shapes[lane_id] = lane_shape(
-                np.array(lane.getShape(lane_id), dtype=float),
-                lane.getLength(lane_id),
-                lane.getWidth(lane_id),
-                ahead,
-            )
-        return shape
-
-    def _across_lane_end(self, fx: float, fy: float, speed_mps: float) -> tuple[float, float]:
-        """The front point to give moveToXY: (fx, fy), or, where it lies in the gap outside the
-        corner between the Host's lane and the next (beyond the one's end, before the other's
-        start), that point moved on into the next lane by the gap (a few cm)."""
-        here = self._host_here
-        if here is None or not here.next_lanes:
-            return fx, fy
-        if self._host_lane_pos + 2.0 * speed_mps * self.step_s < here.length_m:
-            return fx, fy  # the end is not within reach this step
-        if here.past_end_m(fx, fy) <= 0.0:
-            return fx, fy
-        ahead = min(
-            (self._shape(ln) for ln in here.next_lanes), key=lambda s: abs(s.before_start_m(fx, fy))
-        )
-        gap = ahead.before_start_m(fx, fy)
-        if not 0.0 < gap < CORNER_GAP_MAX_M:
-            return fx, fy
-        ux, uy = ahead.start_direction()
-        return fx + (gap + CORNER_NUDGE_M) * ux, fy + (gap + CORNER_NUDGE_M) * uy
-
-    def _align_host_lane(self, fx: float, fy: float, speed_mps: float) -> bool:
-        """Before the step: if the Host's new front (fx, fy) lies nearer another lane of the
-        edge SUMO has it on (a junction's internal edge too: lanes that part or join there
-        differ in length), or its lane ends within reach without a connection, put it on that
-        lane (the nearest that goes on, near such an end) at the new front's place there, and
-        return True: that step has no moveToXY, which would count the lateral move from the
-        new lane's centre as driven (a 2.5 m "jump" at a lane change in a bend, measured).
-        A front on the border of its lane and the neighbour's (LANE_TIE_M) is placed so too,
-        on the nearer of the two."""
-        here, previous = self._host_here, self._host_front
-        if here is None or previous is None:
-            return False  # not on a lane yet, or off the network
-        # where the front will be across its lane, from how it moved in the last step (a lane
-        # of a junction can run at an angle to the road: 0.4 m a step measured)
-        across = abs(self._host_lateral) + abs(self._host_lateral_step)
-        near_side = across > 0.5 * here.width_m - LANE_SWITCH_MARGIN_M
-        reach = self._host_lane_pos + 2.0 * speed_mps * self.step_s + self.host.length_m
-        near_dead_end = not here.goes_on and reach > here.length_m
-        if not (near_side or near_dead_end):
-            return False
-        lane_id = self._host_lane
-        edge, _, index = lane_id.rpartition("_")
-        lanes = [f"{edge}_{k}" for k in range(self._sumo.edge.getLaneNumber(edge))]
-        if near_dead_end:
-            lanes = [ln for ln in lanes if self._shape(ln).goes_on] or lanes
-        else:  # it can only have come nearer the neighbour on the side it is at
-            k = int(index)
-            heading = self._host_lateral + self._host_lateral_step
-            side = k + (1 if heading > 0 else -1)  # lateral + left: the higher index
-            lanes = [lane_id] + ([lanes[side]] if 0 <= side < len(lanes) else [])
-        near = self._host_lane_pos
-        located = {ln: self._shape(ln).locate(fx, fy, near) for ln in lanes}
-        target = min(lanes, key=lambda ln: located[ln][0])
-        # on the border between the two (within LANE_TIE_M), placed here even on its own lane
-        tie = len(lanes) == 2 and abs(located[lanes[0]][0] - located[lanes[1]][0]) < LANE_TIE_M
-        if target == lane_id and not (tie and not near_dead_end):
-            return False
-        _, pos, lateral = located[target]
-        try:
-            # SUMO moves the Host on by its speed in the step after a moveTo (not after a
-            # moveToXY): placed that much short, it ends the step where its front is
-            self._sumo.vehicle.moveTo(HOST_ID, target, max(pos - speed_mps * self.step_s, 0.0))
-        except self._refused:
-            return False  # a junction lane whose way on is not on the Host's route: SUMO maps it
-        self._sumo.vehicle.setLateralLanePosition(HOST_ID, lateral)
-        return True
 
     def _reinsert_arrived(self) -> None:
         """On an open route, Agents that reached its end start again upstream."""
@@ -534,12 +407,7 @@ class Bridge:
         what the next step's lane check needs is kept."""
         vehicle, road = self._sumo.vehicle, self.road
         lateral = vehicle.getLateralLanePosition(HOST_ID)
-        same = lane_id == self._host_lane
-        self._host_lateral_step = lateral - self._host_lateral if same else 0.0
-        if not same:
-            self._host_here = self._shape(lane_id) if lane_id else None
-        self._host_lane, self._host_lateral = lane_id, lateral
-        self._host_lane_pos = vehicle.getLanePosition(HOST_ID)
+        self._placement.observe(lane_id, vehicle.getLanePosition(HOST_ID), lateral)
         if lane_index >= 0 and edge != self._host_route_edge and edge in road.edges:
             # onto the next edge: the route again runs once ahead from here
             vehicle.setRouteID(HOST_ID, self._host_route(edge))

@@ -1,6 +1,7 @@
-"""Lane geometry for the Host's placement (cosim.road.lane_shape) and the bridge's two choices
-that rest on it, with a stand-in for SUMO: a front on the border of two lanes is placed by the
-bridge, and a front in the gap outside a corner between lanes is moved on into the next."""
+"""Lane geometry for the Host's placement (cosim.road.lane_shape) and two choices of the
+placement (cosim.sim.host_placement) that rest on it, with a stand-in for SUMO: a front on the
+border of two lanes is placed by cosim, and a front in the gap outside a corner between lanes
+is moved on into the next."""
 
 from __future__ import annotations
 
@@ -9,8 +10,8 @@ import math
 import numpy as np
 import pytest
 
-from cosim.bridge import CORNER_NUDGE_M, HOST_ID, Bridge, HostSpec
 from cosim.road.lane_shape import lane_shape
+from cosim.sim.host_placement import CORNER_NUDGE_M, HOST_ID, HostPlacement
 
 
 def _straight(x0: float, y0: float, heading_rad: float, length_m: float, nxt=()):
@@ -61,36 +62,36 @@ class FakeSumo:
         self.edge, self.vehicle = Edge, Vehicle
 
 
-def _bridge(shapes: dict, lane: str, lane_pos_m: float, lateral_m: float, step_m: float):
-    bridge = Bridge("x.net.xml", None, step_s=0.033, seed=0, agents=[], profiles={},
-                    host=HostSpec(4.5, 1.8, 0.0, 0), horizon_s=10.0)  # fmt: skip
-    bridge._sumo = FakeSumo(len([k for k in shapes if k.startswith(lane.rpartition("_")[0])]))
-    bridge._shapes = dict(shapes)
-    bridge._host_lane, bridge._host_here = lane, shapes[lane]
-    bridge._host_lane_pos, bridge._host_lateral = lane_pos_m, lateral_m
-    bridge._host_lateral_step = step_m
-    bridge._host_front = (0.0, 0.0)
-    return bridge
+def _placement(shapes: dict, lane: str, lane_pos_m: float, lateral_m: float, step_m: float):
+    edge = lane.rpartition("_")[0]
+    sumo = FakeSumo(len([k for k in shapes if k.rpartition("_")[0] == edge]))
+    placement = HostPlacement(sumo, length_m=4.5, step_s=0.033, refused=(RuntimeError,))
+    placement._shapes = dict(shapes)
+    placement.lane, placement.here = lane, shapes[lane]
+    placement.lane_pos_m, placement.lateral_m = lane_pos_m, lateral_m
+    placement.lateral_step_m = step_m
+    placement.front = (0.0, 0.0)
+    return placement
 
 
-def test_a_front_on_the_border_of_two_lanes_is_placed_by_the_bridge() -> None:
+def test_a_front_on_the_border_of_two_lanes_is_placed_by_cosim() -> None:
     # two parallel lanes 3.5 m apart (e_0 right, e_1 left); the Host on e_1 drifts right
     shapes = {"e_0": _straight(0.0, -3.5, 0.0, 500.0), "e_1": _straight(0.0, 0.0, 0.0, 500.0)}
-    bridge = _bridge(shapes, "e_1", 100.0, -1.70, -0.02)
+    placement = _placement(shapes, "e_1", 100.0, -1.70, -0.02)
     speed = 20.0
     # 3 cm inside e_1 of the border: SUMO could map it on either lane, so it is placed on e_1
-    assert bridge._align_host_lane(100.66, -1.72, speed) is True
-    (_, vid, lane, pos), (_, _, lateral) = bridge._sumo.calls
+    assert placement._align(100.66, -1.72, speed) is True
+    (_, vid, lane, pos), (_, _, lateral) = placement._sumo.calls
     assert (vid, lane, lateral) == (HOST_ID, "e_1", pytest.approx(-1.72))
     assert pos == pytest.approx(100.66 - speed * 0.033)  # SUMO drives it on by a step
     # well inside its lane: moveToXY maps it (no call here)
-    bridge = _bridge(shapes, "e_1", 100.0, -1.40, -0.02)
-    assert bridge._align_host_lane(100.66, -1.42, speed) is False
-    assert bridge._sumo.calls == []
+    placement = _placement(shapes, "e_1", 100.0, -1.40, -0.02)
+    assert placement._align(100.66, -1.42, speed) is False
+    assert placement._sumo.calls == []
     # past the border into e_0: put there
-    bridge = _bridge(shapes, "e_1", 100.0, -1.76, -0.02)
-    assert bridge._align_host_lane(100.66, -1.78, speed) is True
-    assert bridge._sumo.calls[0][2] == "e_0"
+    placement = _placement(shapes, "e_1", 100.0, -1.76, -0.02)
+    assert placement._align(100.66, -1.78, speed) is True
+    assert placement._sumo.calls[0][2] == "e_0"
 
 
 def test_a_front_outside_a_corner_between_lanes_moves_on_into_the_next() -> None:
@@ -100,16 +101,16 @@ def test_a_front_outside_a_corner_between_lanes_moves_on_into_the_next() -> None
         "a_0": _straight(0.0, 0.0, 0.0, 10.0, ["b_0"]),
         "b_0": _straight(10.0, 0.0, turn, 50.0),
     }
-    bridge = _bridge(shapes, "a_0", 9.5, -1.0, 0.0)
+    placement = _placement(shapes, "a_0", 9.5, -1.0, 0.0)
     # 1 m right of the corner, just past a_0's end: before b_0's start, on neither lane
     fx, fy = 10.05, -1.0
     gap = shapes["b_0"].before_start_m(fx, fy)
     assert shapes["a_0"].past_end_m(fx, fy) > 0.0 and gap > 0.0
-    mx, my = bridge._across_lane_end(fx, fy, 20.0)
+    mx, my = placement._across_lane_end(fx, fy, 20.0)
     assert math.dist((fx, fy), (mx, my)) == pytest.approx(gap + CORNER_NUDGE_M)
     assert shapes["b_0"].before_start_m(mx, my) == pytest.approx(-CORNER_NUDGE_M)
     # on the inside of the corner (left of it) the lanes overlap: unchanged
-    assert bridge._across_lane_end(10.05, 1.0, 20.0) == (10.05, 1.0)
+    assert placement._across_lane_end(10.05, 1.0, 20.0) == (10.05, 1.0)
     # far from the lane's end: unchanged, and nothing computed
-    bridge = _bridge(shapes, "a_0", 2.0, -1.0, 0.0)
-    assert bridge._across_lane_end(fx, fy, 20.0) == (fx, fy)
+    placement = _placement(shapes, "a_0", 2.0, -1.0, 0.0)
+    assert placement._across_lane_end(fx, fy, 20.0) == (fx, fy)
