@@ -4,15 +4,15 @@
 
 Rows: bare SUMO steps, bridge steps (Host pushed, snapshot, contacts), the loop's floor (SUMO
 steps with the Host pushed and the camera + CNN at 15 Hz, nothing else: what no loop goes
-below), the whole loop with oracle perception, and with the shipped CNN at 15 Hz (SUMO at
-30 Hz) on each runtime (`perception.runtime`: opencv on its ONNX export, torch on the
-checkpoint). One repeat runs
-every row once, in an order that alternates between repeats, each right after a block of bare
-steps of the same scene: a row's ratio is to that block (the bridge's to the bare steps of its
-own session), and the median over repeats is reported. On a busy machine the speed of a core
-moves by 2x within a minute, so only such adjacent blocks compare. Costs are per step, in
-wall-clock time and in this process's CPU time (time.process_time: everything runs on one
-thread, so on a busy machine CPU time is the better estimate of the uncontended cost).
+below), the whole loop with oracle perception, and with the shipped CNN at 15 Hz (SUMO's
+0.033 s steps) on each runtime (`perception.runtime`: opencv on its ONNX export, torch on the
+checkpoint). One repeat runs every row once, in an order that alternates between repeats,
+each right after a block of bare steps of the same scene: a row's ratio is to that block (the
+bridge's to the bare steps of its own SUMO run), and the median over repeats is reported. On
+a busy machine the speed of a core moves by 2x within a minute, so only such adjacent blocks
+compare. Costs are per step, in wall-clock time and in this process's CPU time
+(time.process_time: everything runs on one thread, so on a busy machine CPU time is the better
+estimate of the uncontended cost).
 """
 
 from __future__ import annotations
@@ -33,7 +33,6 @@ from cosim.experiment.scene import initial_car, open_bridge, prepare
 from cosim.paths import REPO_ROOT
 
 SHIPPED = REPO_ROOT / "models" / "compact.pt"
-STEP_S = 0.033  # the default step_s
 # The row of what no CNN loop can go below: SUMO's step with the Host pushed, and a frame
 # rendered and inferred at the perception's rate; nothing else (no snapshot, control, car).
 FLOOR = "floor: SUMO + camera + CNN"
@@ -172,7 +171,7 @@ def run(seconds: float, repeats: int, agents: int = 20) -> dict:
             cnn = [*base, "perception.kind=cnn", f"perception.checkpoint={checkpoint}"]
             for runtime in ("opencv", "torch"):
                 loops[f"loop, CNN 15 Hz, {runtime}"] = [*cnn, f"perception.runtime={runtime}"]
-        steps = int(min(seconds, 10.0) / STEP_S)
+        steps = int(min(seconds, 10.0) / config_from_dict({}).step_s)
         for r in range(repeats):
             costs = sumo_costs(agents, steps)
             names = list(loops) if r % 2 == 0 else list(reversed(loops))

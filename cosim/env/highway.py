@@ -30,7 +30,6 @@ import numpy as np
 from gymnasium import spaces
 
 from cosim.api import ConfigLike, config_data, load_config
-from cosim.bridge import HOST_ID
 from cosim.camera.model import CameraConfig
 from cosim.config.io import build, param
 from cosim.experiment.config import MAX_SEED
@@ -40,6 +39,7 @@ from cosim.experiment.scene import prepare
 from cosim.perception.seam import Perceived
 from cosim.render import render
 from cosim.sensing.affordance import DEEPDRIVING14_NAMES, DIST_CAP_M, PAPER5_NAMES
+from cosim.sim.host_placement import HOST_ID
 from cosim.sim.state import HostCommand
 
 ENV_ID = "cosim/Highway-v0"
