@@ -1,17 +1,13 @@
-"""`cosim collect`: labelled camera frames from the paper's three driving scenarios.
+"""`cosim collect`: labelled camera frames from the episodes that cosim.collect_plan lays out.
 
-Each EPISODE is one run of the ground-truth driver (cosim.controller.autopilot) on one track in
-one scenario; every `frame_every` SUMO steps the Host's camera frame is rendered and labelled
-with the five paper indicators and DeepDriving's fourteen (cosim.sensing.affordance). Scenarios (the
-paper's Section IV):
-  zigzag   the Host weaves across every lane of an empty track (Angle, toMiddle);
-  follow   it follows closely a very slow, zigzagging car (short D);
-  traffic  it drives normally among up to 20 Agents of varied behaviours.
-A scenario's `agent_views` (default 0) adds that many more frames per frame time, seen from
-the cameras of the Agents nearest to the Host along the road (see `viewpoints`): the same
-scene, camera and appearance, with the Host drawn and labelled as traffic. They cost a render
-but no SUMO step, and are stored with the scenario "<name>@agent" (AGENT_VIEW_SUFFIX), right
-after the Host's frame of the same instant.
+Each EPISODE is one run on one track in one scenario, driven by the ground-truth autopilot or,
+on-policy, by a checkpoint's CNN; every `frame_every` SUMO steps the Host's camera frame is
+rendered and labelled with the five paper indicators and DeepDriving's fourteen
+(cosim.sensing.affordance). A scenario's `agent_views` (default 0) adds that many more frames
+per frame time, seen from the cameras of the Agents nearest to the Host along the road (see
+`viewpoints`): the same scene, camera and appearance, with the Host drawn and labelled as
+traffic. They cost a render but no SUMO step, and are stored with the scenario "<name>@agent"
+(AGENT_VIEW_SUFFIX), right after the Host's frame of the same instant.
 Episodes are flushed as whole shards and listed in `episodes.json`, so a killed collection
 resumes at the first unfinished episode; the manifest is written last.
 """
@@ -22,7 +18,6 @@ import json
 import math
 import shutil
 import time
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -31,183 +26,21 @@ from tqdm import tqdm
 
 from cosim.atomic import OutputKind, check_output, claim_output, write_json
 from cosim.camera.appearance import Appearance, random_appearance
-from cosim.camera.model import CameraConfig
-from cosim.config.io import ConfigError, first_difference, load_config, param, to_dict
-from cosim.controller.perturb import PerturbParams
-from cosim.controller.registry import DriverKind
-from cosim.experiment.config import RunConfig, config_from_dict
+from cosim.collect_plan import CollectConfig, Episode, episodes, track_list
+from cosim.config.io import ConfigError, first_difference, to_dict
 from cosim.experiment.loop import simulate
 from cosim.experiment.scene import prepare
 from cosim.perception.training.store import DatasetWriter, shard_name
 from cosim.render import render
-from cosim.road.build import road_from_net
 from cosim.road.net import network_role, resolve_network
 from cosim.road.road import Road
 from cosim.sensing.affordance import GroundTruth, ground_truth
 from cosim.sensing.affordance import labels as labels_of
 from cosim.sim.state import Snapshot, VehicleState
 
-TRAINING_TRACKS = ("chicanes", "esses", "hairpins", "kidney", "oval", "right_angles", "sweepers")
 PROGRESS = "episodes.json"
 EPISODE_DIR = ".episode"  # the running episode's sumo.log, removed when the collection ends
 AGENT_VIEW_SUFFIX = "@agent"  # scenario tag of frames seen from an Agent's camera
-
-
-@dataclass(frozen=True)
-class ScenarioConfig:
-    runs_per_track: int = param(1, "episodes of this scenario on every track", min=0)
-    duration_s: float = param(120.0, "s of simulated driving per episode", min=1)
-    agents: int = param(0, "Agents on the road", min=0)
-    behaviours: dict[str, float] = param({"normal": 1.0}, "Agent profile shares")
-    lead_gap_m: float | None = param(None, "m: a lead car starts this far ahead (follow)", min=1)
-    wander_m: float = param(0.5, "m, amplitude of the Host's lateral zigzag", min=0)
-    wander_period_s: float = param(
-        8.0, "s, mean period of the zigzag (shorter: larger headings)", min=0.5
-    )
-    lane_hop_period_s: float = param(0.0, "s; > 0: the Host hops to another lane this often", min=0)
-    lane_change: bool = param(True, "the Host overtakes slower cars")
-    headway_s: float = param(1.2, "s, the Host's time gap to the car ahead", min=0.1)
-    max_speed_kmh: tuple[float, float] = param(
-        (50.0, 74.0), "km/h, each episode's Host speed cap is drawn from this range", min=1,
-        max=400,
-    )  # fmt: skip
-    start_lanes: tuple[int, ...] = param(
-        (-1,),
-        "host.start_lane of run k: entry k mod len (-1 = the middle lane, -2 = the leftmost)",
-        min=-2,
-    )
-    agent_views: int = param(
-        0,
-        "extra frames per frame time from Agents' cameras (the ones nearest the Host along the "
-        "road), tagged scenario NAME@agent",
-        min=0,
-    )
-    driver: DriverKind = param(
-        "autopilot",
-        "who drives the Host: the ground-truth autopilot, or a controller on the CNN of "
-        "`checkpoint` (on-policy data, DAgger: its frames are labelled with the truth)",
-    )
-    checkpoint: str | None = param(None, "the CNN that drives when driver is not autopilot")
-    perturb: PerturbParams = param(PerturbParams(), "steering pulses (controller.perturb)")
-
-
-DEFAULT_SCENARIOS = {
-    "zigzag": ScenarioConfig(runs_per_track=1, wander_m=1.5, lane_hop_period_s=8.0),
-    "follow": ScenarioConfig(
-        runs_per_track=1,
-        agents=1,
-        behaviours={"leader": 1.0},
-        lead_gap_m=12.0,
-        wander_m=0.6,
-        lane_change=False,
-        headway_s=0.6,
-    ),  # fmt: skip
-    "traffic": ScenarioConfig(
-        runs_per_track=2,
-        agents=20,
-        behaviours={"normal": 0.5, "aggressive": 0.2, "slow": 0.15, "zigzag": 0.15},
-    ),  # fmt: skip
-}
-
-
-@dataclass(frozen=True)
-class CollectConfig:
-    tracks: tuple[str, ...] = param(TRAINING_TRACKS, "networks to drive (track names or paths)")
-    scenarios: dict[str, ScenarioConfig] = param(DEFAULT_SCENARIOS, "name -> scenario")
-    frame_every: int = param(2, "SUMO steps between frames (1 = every step, 0.033 s)", min=1)
-    camera: CameraConfig = param(CameraConfig(width_px=140, height_px=105), "the Host camera")
-    randomise: bool = param(True, "a new random appearance per episode (training)")
-    appearance_period_s: float = param(
-        30.0, "s; with randomise, a fresh appearance this often within an episode", min=1
-    )
-    seed: int = param(0, "seeds every episode (episode k uses seed + k)", min=0, max=2**30)
-    shard_size: int = param(2000, "frames per shard file (episodes also end a shard)", min=1)
-
-
-def load_collect_config(path: str | Path | None, overrides=()) -> CollectConfig:
-    return load_config(CollectConfig, path or None, overrides)
-
-
-@dataclass(frozen=True)
-class Episode:
-    key: str  # "track/scenario/run"
-    track: str
-    scenario: str
-    run: RunConfig
-
-
-def track_list(tracks: tuple[str, ...]) -> list[str]:
-    """The collection's networks: names and paths as given, glob patterns (`data/nets/*.net.xml`)
-    expanded in sorted order."""
-    out: list[str] = []
-    for track in tracks:
-        if any(c in track for c in "*?["):
-            found = sorted(str(p) for p in Path().glob(track))
-            if not found:
-                raise ConfigError(f"tracks: {track!r} matches no file")
-            out += found
-        else:
-            out.append(track)
-    return out
-
-
-def _start_s(road: Road, rng: np.random.Generator, duration_s: float) -> float:
-    """m: where an episode starts, uniform over a loop; on an open route early enough to drive
-    most of the episode before its end (at ~20 m/s)."""
-    if road.closed:
-        return float(rng.uniform(0, road.length_m))
-    return float(rng.uniform(0, max(0.0, road.length_m - 20.0 * duration_s)))
-
-
-def _controller(sc: ScenarioConfig) -> tuple[dict[str, Any], dict[str, Any]]:
-    """(controller, perception) config sections of a scenario's episodes."""
-    perturb = to_dict(sc.perturb)
-    if sc.driver != "autopilot":  # on-policy: the CNN drives
-        perception = {"kind": "cnn", "checkpoint": sc.checkpoint}
-        return {"kind": sc.driver, "perturb": perturb}, perception
-    autopilot = {
-        "zigzag_amplitude_m": sc.wander_m,
-        "zigzag_period_s": sc.wander_period_s,
-        "lane_hop_period_s": sc.lane_hop_period_s,
-        "lane_change": sc.lane_change,
-        "headway_s": sc.headway_s,
-    }
-    return {"kind": "autopilot", "autopilot": autopilot, "perturb": perturb}, {}
-
-
-def episodes(cfg: CollectConfig) -> list[Episode]:
-    """Every episode of the collection, in order, each with its resolved run config."""
-    out: list[Episode] = []
-    for track in track_list(cfg.tracks):
-        road = road_from_net(resolve_network(track))
-        for name, sc in cfg.scenarios.items():
-            controller, perception = _controller(sc)
-            for k in range(sc.runs_per_track):
-                seed = cfg.seed + len(out)
-                rng = np.random.default_rng(seed)
-                vmax = float(rng.uniform(*sc.max_speed_kmh))
-                run = config_from_dict(
-                    {
-                        "network": track,
-                        "duration_s": sc.duration_s,
-                        "seed": seed,
-                        "agents": {
-                            "count": sc.agents,
-                            "behaviours": sc.behaviours,
-                            "lead_gap_m": sc.lead_gap_m,
-                        },
-                        "host": {
-                            "max_speed_kmh": vmax,
-                            "start_s_m": _start_s(road, rng, sc.duration_s),
-                            "start_lane": sc.start_lanes[k % len(sc.start_lanes)],
-                        },
-                        "controller": controller,
-                        "perception": perception,
-                        "output": {"plot": False},
-                    }
-                )
-                out.append(Episode(f"{Path(track).stem}/{name}/{k}", track, name, run))
-    return out
 
 
 def viewpoints(snap: Snapshot, road: Road, count: int) -> list[VehicleState]:

@@ -116,23 +116,55 @@ def test_a2_returns_home_when_free_and_aborts_into_a_filled_lane() -> None:
 # ---------------------------------------------------------------------- A3
 def test_a3_blends_toward_the_agents_yaw_only_in_agent_state_3() -> None:
     lock = CAR.steer_lock_rad
-    # An Agent alongside on the right, 0.5 m away edge to edge, heading 0.1 rad left of us:
-    # the two converge, so the Host turns parallel (left).
-    side = opp(1.0, -2.3, yaw=0.1)
     path = host_path(0.0, 0.0, W, A8)
-    agents = assess((side,), 15.0, L, W, path, A8)
-    assert agents.state == 3
-    out = a1a8.filters(0.0, agents, 0.0, W, lock, P)
-    assert out == pytest.approx(P.parm2 * 0.1 / lock)
+    half_widths = 0.5 * (W + 1.8)  # the Host's and the Agent's (opp: 1.8 m wide)
+
+    def alongside(gap_m: float, yaw: float = 0.1):
+        """A8 for one Agent 1 m ahead on the right, gap_m edge to edge, heading `yaw`."""
+        return assess((opp(1.0, -(half_widths + gap_m), yaw=yaw),), 15.0, L, W, path, A8)
+
+    # Heading 0.1 rad left of us at full_gap_m: the two converge, so A1's steer toward it has
+    # no weight left and the Host turns parallel (left).
+    close = alongside(P.full_gap_m)
+    assert close.state == 3
+    parallel = P.parm2_max * 0.1 / lock
+    assert a1a8.filters(-0.3, close, 0.0, W, lock, P) == pytest.approx(parallel)
+    # Halfway between near_gap_m and full_gap_m the two steers share the weight ...
+    half = alongside(0.5 * (P.near_gap_m + P.full_gap_m))
+    out = a1a8.filters(-0.3, half, 0.0, W, lock, P)
+    assert out == pytest.approx(0.5 * -0.3 + 0.5 * parallel)
+    # ... and A1's own steer stands where it already turns away harder.
+    assert a1a8.filters(0.9, close, 0.0, W, lock, P) == 0.9
     # The same Agent 10 m ahead is state 1: the filter leaves A1's steer alone.
-    ahead = assess((opp(10.0, -2.3, yaw=0.1),), 15.0, L, W, path, A8)
+    ahead = assess((opp(10.0, -(half_widths + P.full_gap_m), yaw=0.1),), 15.0, L, W, path, A8)
     assert ahead.state == 1
     assert a1a8.filters(0.2, ahead, 0.0, W, lock, P) == 0.2
-    # Alongside but far (2 m gap) or diverging: no change either.
-    far = assess((opp(1.0, -3.8, yaw=0.1),), 15.0, L, W, path, A8)
-    assert a1a8.filters(0.2, far, 0.0, W, lock, P) == 0.2
-    away = assess((opp(1.0, -2.3, yaw=-0.1),), 15.0, L, W, path, A8)
-    assert a1a8.filters(0.2, away, 0.0, W, lock, P) == 0.2
+    # Alongside but beyond near_gap_m, or diverging: no change either.
+    beyond = alongside(P.near_gap_m + 0.1)
+    assert beyond.state == 3 and beyond.side is not None
+    assert a1a8.filters(0.2, beyond, 0.0, W, lock, P) == 0.2
+    assert a1a8.filters(0.2, alongside(P.full_gap_m, yaw=-0.1), 0.0, W, lock, P) == 0.2
+
+
+def test_the_steer_is_held_to_the_tyres_grip_at_speed() -> None:
+    lock, wheelbase = CAR.steer_lock_rad, CAR.wheelbase_m
+    # at 20 m/s, 12 m/s^2 is a wheel angle of atan(12 * 2.7 / 400) = 0.081 rad
+    cap = math.atan(P.max_lateral_accel_mps2 * wheelbase / 400.0) / lock
+    assert a1a8.grip_limited(-0.7, 20.0, wheelbase, lock, P) == pytest.approx(-cap)
+    assert a1a8.grip_limited(0.7, 20.0, wheelbase, lock, P) == pytest.approx(cap)
+    assert a1a8.grip_limited(0.1, 20.0, wheelbase, lock, P) == 0.1  # within it: unchanged
+    # slowly, the lock is within the grip: unchanged; standing, no limit
+    assert a1a8.grip_limited(0.9, 4.0, wheelbase, lock, P) == 0.9
+    assert a1a8.grip_limited(0.9, 0.0, wheelbase, lock, P) == 0.9
+    off = A1A8Params(max_lateral_accel_mps2=0.0)
+    assert a1a8.grip_limited(-0.7, 20.0, wheelbase, lock, off) == -0.7
+    with pytest.raises(ValueError, match="max_lateral_accel_mps2"):
+        A1A8Params(max_lateral_accel_mps2=-1.0)
+
+
+def test_a3_gaps_must_be_ordered() -> None:
+    with pytest.raises(ValueError, match="full_gap_m"):
+        A1A8Params(near_gap_m=0.5, full_gap_m=0.5)
 
 
 # ---------------------------------------------------------------------- A4-A7

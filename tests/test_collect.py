@@ -14,10 +14,9 @@ from cosim.collect import (
     FrameRecorder,
     agent_view,
     collect,
-    episodes,
-    load_collect_config,
     viewpoints,
 )
+from cosim.collect_plan import episodes, load_collect_config
 from cosim.sensing import affordance
 from cosim.sensing.affordance import LABEL_NAMES
 from cosim.sim.state import Snapshot, VehicleState

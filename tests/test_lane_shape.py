@@ -114,3 +114,29 @@ def test_a_front_outside_a_corner_between_lanes_moves_on_into_the_next() -> None
     # far from the lane's end: unchanged, and nothing computed
     placement = _placement(shapes, "a_0", 2.0, -1.0, 0.0)
     assert placement._across_lane_end(fx, fy, 20.0) == (fx, fy)
+
+
+def test_a_front_past_its_lanes_end_near_the_side_is_measured_on_the_lanes_ahead() -> None:
+    # two lanes 3.5 m apart end at x = 100 (a_0 right, a_1 left) and go on as b_0 and b_1
+    shapes = {
+        "a_0": _straight(0.0, -3.5, 0.0, 100.0, ["b_0"]),
+        "a_1": _straight(0.0, 0.0, 0.0, 100.0, ["b_1"]),
+        "b_0": _straight(100.0, -3.5, 0.0, 300.0),
+        "b_1": _straight(100.0, 0.0, 0.0, 300.0),
+    }
+    speed = 20.0
+    # the Host on a_1 near its right side, its front 0.5 m past the end and across the border
+    # into the right lane's way on: put on b_0 (moveToXY would go there along a_1)
+    placement = _placement(shapes, "a_1", 99.8, -1.70, -0.02)
+    assert placement._align(100.5, -1.80, speed) is True
+    (_, _, lane, pos), (_, _, lateral) = placement._sumo.calls
+    assert (lane, lateral) == ("b_0", pytest.approx(1.70))
+    assert pos == pytest.approx(0.0)  # 0.5 m in, placed a step short: clipped at the start
+    # on the border of b_0 and b_1: placed on the nearer, even its own lane's way on
+    placement = _placement(shapes, "a_1", 99.8, -1.70, -0.02)
+    assert placement._align(100.9, -1.72, speed) is True
+    assert placement._sumo.calls[0][2] == "b_1"
+    # still on its own lane's way on, clear of the border: moveToXY maps it (no call)
+    placement = _placement(shapes, "a_1", 99.8, -1.50, -0.02)
+    assert placement._align(100.5, -1.55, speed) is False
+    assert placement._sumo.calls == []

@@ -20,6 +20,11 @@ Readings of the paper, and what SUMO made us add (each addition names its parame
   noise; 2-lane roads even without noise). We read lines 4-8 as the lane keeping A2's offset
   already provides (our offsets are lane centres): ONE pull, 1/road_width, toward the offset.
   road_width = carriageway width + road_width_margin_m (the paper's 13 m for 3 x 4 m lanes).
+  Addition: A1's steer is held to what the tyres can turn at the Host's speed
+  (max_lateral_accel_mps2, kinematically; `grip_limited`): more only slides the front tyres.
+  It binds where a misread asks for a swerve: beside a bus the CNN read toMiddle 2-3 m off
+  and A1 asked for 30 m/s^2 at 17 m/s, the car slid, turned and left the road. A3's turn
+  away from a car alongside comes after it and is not held.
 - A2 GETOFFSET. `offset` moves by parms_m per decision toward the centre of the lane A2 picks
   (the paper's offset +-= parms, bounded at lane centres) and, when nothing blocks, back toward
   the home lane by return_m per decision ("goes slowly to zero"). The paper's Agent_State1 test
@@ -42,8 +47,12 @@ Readings of the paper, and what SUMO made us add (each addition names its parame
   rightmost lane that goes on past the map's horizon; short of room, A4 slows the Host to stop
   lane_end_margin_m before the end.
 - A3 FILTERS. For the Agent in state 3 laterally within near_gap_m: steer = parm1 steer +
-  parm2 diff_yaw / steer_lock, applied only while the two cars converge (TORCS bt's
-  filterSColl, which A3 comes from).
+  parm2 diff_yaw / steer_lock, applied only while the two cars converge. The paper gives no
+  values; we take them from TORCS bt's filterSColl, which A3 comes from: parm1 falls from 1
+  at near_gap_m to 0 at full_gap_m edge to edge, parm2 rises from 0 to parm2_max = 2, and
+  where A1 already turns away harder its steer stands. Constant weights (1, 0.5) let a CNN
+  that misreads toMiddle beside a car (the car hides the markings on its side) steer the Host
+  into it: 2 Host contacts in the network sweep, none with the blend (docs/controller.md).
 - A4 ACCEL / ALLOWEDSPEED. The road tangent is estimated as Angle + Host yaw on each new
   perception frame; curvature = its change over >= kappa_baseline_m travelled, exponentially
   smoothed (kappa_smoothing) so that Angle noise does not brake the Host in bends; the bend
@@ -64,7 +73,7 @@ Agents, seeds 0-9; 40 Agents with 1.25 x Table 1 noise, seeds 0-4); they differ 
 |---|---|---|---|
 | parms_m (per 0.033 s step) | 0.03, 0.05, 0.1 | 0.05 | 1.5 m/s: a 4 m change in ~3 s |
 | return_m | 0.02, 0.03, 0.05 | 0.03 | back more slowly than out, as "slowly" asks |
-| parm1, parm2 | (0.5, 1), (1, 0.5), (1, 1) | 1, 0.5 | same runs; keeps A1's authority in bends |
+| A3's weights | constant (0.5, 1), (1, 0.5), (1, 1); bt's blend | blend | side contacts |
 | blocked_headway_s | 0 (paper), 0.5, 1, 1.5 | 1.0 | 0: 1 lane change per lap, 59.8 km/h |
 | follow_headway_s | 0.3, 0.5, 0.8 | 0.5 | no state 2 in steady following |
 | kappa_baseline_m, _smoothing | (6, 0.5), (10, 0.3) | 10, 0.3 | fewer noise-driven bend brakes |
@@ -117,16 +126,38 @@ def filters(
     steer_cmd: float, agents: AgentAssessment, host_yaw_rad: float, host_width_m: float,
     lock_rad: float, p: A1A8Params,
 ) -> float:  # fmt: skip
-    """FILTERS (Algorithm A3): turn parallel to a near Agent alongside (Agent_State3)."""
+    """FILTERS (Algorithm A3): turn parallel to a near Agent alongside (Agent_State3).
+
+    steer = parm1 steer + parm2 psteer, psteer = diff_yaw / steer_lock, with parm1 = w and
+    parm2 = parm2_max (1 - w), w falling from 1 to 0 as the edge-to-edge gap closes from
+    near_gap_m to full_gap_m (TORCS bt's filterSColl); where A1 already turns away harder
+    than that, its steer stands."""
     o = agents.side
     if o is None:
         return steer_cmd
-    if abs(o.dd_m) - 0.5 * (host_width_m + o.width_m) >= p.near_gap_m:
+    gap = abs(o.dd_m) - 0.5 * (host_width_m + o.width_m)
+    if gap >= p.near_gap_m:
         return steer_cmd
     diff_yaw = wrap_angle(o.yaw_rad - host_yaw_rad)
     if diff_yaw * o.dd_m >= 0.0:  # not converging: leave A1 alone
         return steer_cmd
-    return p.parm1 * steer_cmd + p.parm2 * diff_yaw / lock_rad
+    w = min(1.0, max(0.0, (gap - p.full_gap_m) / (p.near_gap_m - p.full_gap_m)))
+    blended = w * steer_cmd + p.parm2_max * (1.0 - w) * diff_yaw / lock_rad
+    if blended * steer_cmd > 0.0 and abs(steer_cmd) > abs(blended):
+        return steer_cmd
+    return blended
+
+
+def grip_limited(
+    steer_cmd: float, v_mps: float, wheelbase_m: float, lock_rad: float, p: A1A8Params
+) -> float:
+    """The steer held to what turns the Host at max_lateral_accel_mps2 at speed v_mps
+    (kinematic: a = v^2 tan(delta) / wheelbase), the steer lock at walking pace (addition)."""
+    a_max = p.max_lateral_accel_mps2
+    if a_max <= 0.0 or v_mps <= 0.0:
+        return steer_cmd
+    cap = math.atan(a_max * wheelbase_m / (v_mps * v_mps)) / lock_rad
+    return min(cap, max(-cap, steer_cmd))
 
 
 # ---------------------------------------------------------------------- A2
@@ -223,7 +254,10 @@ def decide(
     offset, target, returning = get_offset(
         ind, agents, readings, layout, v, v_cap_mps, length, st, p
     )
-    steer_cmd = filters(steer(ind, offset, layout, lock, p), agents, car.yaw_rad, width, lock, p)
+    # A1, held to the tyres' grip; then A3, whose turn away from a car alongside is not held
+    steer_cmd = steer(ind, offset, layout, lock, p)
+    steer_cmd = grip_limited(steer_cmd, v, car_params.wheelbase_m, lock, p)
+    steer_cmd = filters(steer_cmd, agents, car.yaw_rad, width, lock, p)
     st = road_curvature(ind, car.yaw_rad, v, dt, st, p)
     v_follow = following_speed(readings, path, length, p)
     v_follow = min(v_follow, lane_end_speed(layout, layout.lane_of(ind.to_middle_m), v, p))
@@ -259,4 +293,4 @@ class A1A8:
         )  # fmt: skip
 
 
-__all__ = ["A1A8", "decide", "filters", "get_offset", "steer"]
+__all__ = ["A1A8", "decide", "filters", "get_offset", "grip_limited", "steer"]

@@ -34,9 +34,15 @@ class A1A8Params:
     lane_end_min_m: float = 80.0  # m, ... and within this at least, whatever the speed
     lane_end_margin_m: float = 15.0  # m short of a lane's end where a Host with no room stops
     # A3 FILTERS
-    near_gap_m: float = 1.0  # m edge to edge: an Agent alongside this close is "near"
-    parm1: float = 1.0  # weight of A1's steer
-    parm2: float = 0.5  # weight of the steer that turns the Host parallel to the Agent
+    # The paper's parm1 (weight of A1's steer) falls from 1 at near_gap_m to 0 at full_gap_m,
+    # parm2 (weight of the steer parallel to the Agent) rises from 0 to parm2_max: TORCS bt's
+    # filterSColl, which A3 comes from (docs/controller.md, "Beside traffic")
+    near_gap_m: float = 3.0  # m edge to edge: an Agent alongside this close is "near" (bt's)
+    full_gap_m: float = 1.5  # m edge to edge: this close, A1's steer has no weight left (bt's)
+    parm2_max: float = 2.0  # weight of the parallel steer at full_gap_m (bt's 2)
+    # m/s^2 A1's steer is held to at the Host's speed, kinematically (v^2 tan(delta) /
+    # wheelbase): the tyres' grip, mu g, with the understeer at it; 0: no limit (addition)
+    max_lateral_accel_mps2: float = 12.0
     # A4 ACCEL / ALLOWEDSPEED
     lateral_accel_mps2: float = 5.0  # m/s^2 in a bend: about half the tyres' grip
     kappa_baseline_m: float = 10.0  # m travelled between the tangent estimates differenced
@@ -57,6 +63,18 @@ class A1A8Params:
     abs_wheel: Literal["average", "slowest"] = "average"
     # A8 AGENTSTATE: its own parameters (cosim.controller.agentstate)
     a8: AgentParams = field(default_factory=AgentParams)
+
+    def __post_init__(self) -> None:
+        if self.max_lateral_accel_mps2 < 0.0:
+            raise ValueError(
+                f"max_lateral_accel_mps2: must be >= 0 (0: no cap), got "
+                f"{self.max_lateral_accel_mps2}"
+            )
+        if not 0.0 <= self.full_gap_m < self.near_gap_m:
+            raise ValueError(
+                f"full_gap_m: must be >= 0 and below near_gap_m ({self.near_gap_m} m), "
+                f"got {self.full_gap_m}"
+            )
 
 
 @dataclass(frozen=True)

@@ -19,6 +19,10 @@ position onto. Keeping that first part right is what keeps SUMO's Host where the
 - a front point beyond the end of its lane and before the start of the next (outside the
   corner their polylines make) is on no lane for moveToXY: it is moved on into the next lane
   by that gap, a few cm (`_across_lane_end`);
+- a front beyond the end of its lane near its side is located on the lanes that its lane and
+  the neighbour lead onto, not on its lane's end point (which kept a Host on a lane's end for
+  three steps, then moveToXY took it 3.1 m on): on the neighbour's way on it is put there
+  (`_align_past_end`);
 - a lane that ends without a connection (a lane drop, an acceleration lane) cannot carry the
   Host past its end: SUMO stops it there ("emergency stop ... no connection to the next edge").
   Near such an end the Host is moved onto the nearest lane that goes on.
@@ -160,17 +164,42 @@ class HostPlacement:
             heading = self.lateral_m + self.lateral_step_m
             side = k + (1 if heading > 0 else -1)  # lateral + left: the higher index
             lanes = [lane_id] + ([lanes[side]] if 0 <= side < len(lanes) else [])
+        # (past_end_m measures along the last segment: only near the end is it the end's)
+        end_in_reach = self.lane_pos_m + 2.0 * speed_mps * self.step_s >= here.length_m
+        if end_in_reach and here.goes_on and here.past_end_m(fx, fy) > 0.0:
+            return self._align_past_end(fx, fy, speed_mps, lanes)
         located = {ln: self.shape(ln).locate(fx, fy, self.lane_pos_m) for ln in lanes}
         target = min(lanes, key=lambda ln: located[ln][0])
         # on the border between the two (within LANE_TIE_M), placed here even on its own lane
         tie = len(lanes) == 2 and abs(located[lanes[0]][0] - located[lanes[1]][0]) < LANE_TIE_M
         if target == lane_id and not (tie and not near_dead_end):
             return False
-        _, pos, lateral = located[target]
+        return self._move_to(target, located[target], speed_mps)
+
+    def _align_past_end(self, fx: float, fy: float, speed_mps: float, lanes: list[str]) -> bool:
+        """`_align` for a front beyond the end of its lane (which goes on) near its side: the
+        end point of a lane is no measure of the place beside it, so the front is located on
+        the lanes that its lane and the neighbour lead onto. On its own lane's way on (no tie)
+        moveToXY maps it there, as on any step; on the neighbour's way on, which moveToXY
+        would reach by a route along its own lane (a 2.4 m "jump" measured), it is put there."""
+        own = self.here.next_lanes
+        ahead = list(dict.fromkeys(n for ln in lanes for n in self.shape(ln).next_lanes))
+        located = {ln: self.shape(ln).locate(fx, fy, 0.0) for ln in ahead}
+        order = sorted(ahead, key=lambda ln: located[ln][0])
+        target = order[0]
+        tie = len(order) > 1 and located[order[1]][0] - located[target][0] < LANE_TIE_M
+        if target in own and not tie:
+            return False
+        return self._move_to(target, located[target], speed_mps)
+
+    def _move_to(self, lane: str, place: tuple[float, float, float], speed_mps: float) -> bool:
+        """The Host put on `lane` at `place` (distance, lane position, lateral) by moveTo; False
+        where SUMO refuses the lane (moveToXY then maps it)."""
+        _, pos, lateral = place
         try:
             # SUMO moves the Host on by its speed in the step after a moveTo (not after a
             # moveToXY): placed that much short, it ends the step where its front is
-            self._sumo.vehicle.moveTo(HOST_ID, target, max(pos - speed_mps * self.step_s, 0.0))
+            self._sumo.vehicle.moveTo(HOST_ID, lane, max(pos - speed_mps * self.step_s, 0.0))
         except self._refused:
             return False  # a junction lane whose way on is not on the Host's route: SUMO maps it
         self._sumo.vehicle.setLateralLanePosition(HOST_ID, lateral)

@@ -1,0 +1,197 @@
+"""What `cosim collect` collects: its configuration (scenarios, tracks, camera) and the plan of
+episodes it resolves into, each a run configuration of its own. cosim.collect records them.
+
+The scenarios are the paper's Section IV: `zigzag` (the Host weaves across every lane of an
+empty track: Angle, toMiddle), `follow` (it follows closely a very slow, zigzagging car: short
+D) and `traffic` (it drives normally among up to 20 Agents of varied behaviours). A scenario's
+`driver` other than the autopilot makes it on-policy (DAgger): a checkpoint's CNN drives and
+every frame is labelled with the truth.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from cosim.camera.model import CameraConfig
+from cosim.config.io import ConfigError, load_config, param, to_dict
+from cosim.controller.perturb import PerturbParams
+from cosim.controller.registry import DriverKind
+from cosim.experiment.config import RunConfig, config_from_dict
+from cosim.road.build import road_from_net
+from cosim.road.net import resolve_network
+from cosim.road.road import Road
+
+TRAINING_TRACKS = ("chicanes", "esses", "hairpins", "kidney", "oval", "right_angles", "sweepers")
+
+
+@dataclass(frozen=True)
+class ScenarioConfig:
+    runs_per_track: int = param(1, "episodes of this scenario on every track", min=0)
+    duration_s: float = param(120.0, "s of simulated driving per episode", min=1)
+    agents: int = param(0, "Agents on the road", min=0)
+    behaviours: dict[str, float] = param({"normal": 1.0}, "Agent profile shares")
+    lead_gap_m: float | None = param(None, "m: a lead car starts this far ahead (follow)", min=1)
+    wander_m: float = param(0.5, "m, amplitude of the Host's lateral zigzag", min=0)
+    wander_period_s: float = param(
+        8.0, "s, mean period of the zigzag (shorter: larger headings)", min=0.5
+    )
+    lane_hop_period_s: float = param(0.0, "s; > 0: the Host hops to another lane this often", min=0)
+    lane_change: bool = param(True, "the Host overtakes slower cars")
+    headway_s: float = param(1.2, "s, the Host's time gap to the car ahead", min=0.1)
+    max_speed_kmh: tuple[float, float] = param(
+        (50.0, 74.0), "km/h, each episode's Host speed cap is drawn from this range", min=1,
+        max=400,
+    )  # fmt: skip
+    start_lanes: tuple[int, ...] = param(
+        (-1,),
+        "host.start_lane of run k: entry k mod len (-1 = the middle lane, -2 = the leftmost)",
+        min=-2,
+    )
+    agent_views: int = param(
+        0,
+        "extra frames per frame time from Agents' cameras (the ones nearest the Host along the "
+        "road), tagged scenario NAME@agent",
+        min=0,
+    )
+    driver: DriverKind = param(
+        "autopilot",
+        "who drives the Host: the ground-truth autopilot, or a controller on the CNN of "
+        "`checkpoint` (on-policy data, DAgger: its frames are labelled with the truth)",
+    )
+    checkpoint: str | None = param(None, "the CNN that drives when driver is not autopilot")
+    perturb: PerturbParams = param(PerturbParams(), "steering pulses (controller.perturb)")
+
+
+DEFAULT_SCENARIOS = {
+    "zigzag": ScenarioConfig(runs_per_track=1, wander_m=1.5, lane_hop_period_s=8.0),
+    "follow": ScenarioConfig(
+        runs_per_track=1,
+        agents=1,
+        behaviours={"leader": 1.0},
+        lead_gap_m=12.0,
+        wander_m=0.6,
+        lane_change=False,
+        headway_s=0.6,
+    ),  # fmt: skip
+    "traffic": ScenarioConfig(
+        runs_per_track=2,
+        agents=20,
+        behaviours={"normal": 0.5, "aggressive": 0.2, "slow": 0.15, "zigzag": 0.15},
+    ),  # fmt: skip
+}
+
+
+@dataclass(frozen=True)
+class CollectConfig:
+    tracks: tuple[str, ...] = param(TRAINING_TRACKS, "networks to drive (track names or paths)")
+    scenarios: dict[str, ScenarioConfig] = param(DEFAULT_SCENARIOS, "name -> scenario")
+    frame_every: int = param(2, "SUMO steps between frames (1 = every step, 0.033 s)", min=1)
+    camera: CameraConfig = param(CameraConfig(width_px=140, height_px=105), "the Host camera")
+    randomise: bool = param(True, "a new random appearance per episode (training)")
+    appearance_period_s: float = param(
+        30.0, "s; with randomise, a fresh appearance this often within an episode", min=1
+    )
+    seed: int = param(0, "seeds every episode (episode k uses seed + k)", min=0, max=2**30)
+    shard_size: int = param(2000, "frames per shard file (episodes also end a shard)", min=1)
+
+
+def load_collect_config(path: str | Path | None, overrides=()) -> CollectConfig:
+    return load_config(CollectConfig, path or None, overrides)
+
+
+@dataclass(frozen=True)
+class Episode:
+    key: str  # "track/scenario/run"
+    track: str
+    scenario: str
+    run: RunConfig
+
+
+def track_list(tracks: tuple[str, ...]) -> list[str]:
+    """The collection's networks: names and paths as given, glob patterns (`data/nets/*.net.xml`)
+    expanded in sorted order."""
+    out: list[str] = []
+    for track in tracks:
+        if any(c in track for c in "*?["):
+            found = sorted(str(p) for p in Path().glob(track))
+            if not found:
+                raise ConfigError(f"tracks: {track!r} matches no file")
+            out += found
+        else:
+            out.append(track)
+    return out
+
+
+def _start_s(road: Road, rng: np.random.Generator, duration_s: float) -> float:
+    """m: where an episode starts, uniform over a loop; on an open route early enough to drive
+    most of the episode before its end (at ~20 m/s)."""
+    if road.closed:
+        return float(rng.uniform(0, road.length_m))
+    return float(rng.uniform(0, max(0.0, road.length_m - 20.0 * duration_s)))
+
+
+def _controller(sc: ScenarioConfig) -> tuple[dict[str, Any], dict[str, Any]]:
+    """(controller, perception) config sections of a scenario's episodes."""
+    perturb = to_dict(sc.perturb)
+    if sc.driver != "autopilot":  # on-policy: the CNN drives
+        perception = {"kind": "cnn", "checkpoint": sc.checkpoint}
+        return {"kind": sc.driver, "perturb": perturb}, perception
+    autopilot = {
+        "zigzag_amplitude_m": sc.wander_m,
+        "zigzag_period_s": sc.wander_period_s,
+        "lane_hop_period_s": sc.lane_hop_period_s,
+        "lane_change": sc.lane_change,
+        "headway_s": sc.headway_s,
+    }
+    return {"kind": "autopilot", "autopilot": autopilot, "perturb": perturb}, {}
+
+
+def episodes(cfg: CollectConfig) -> list[Episode]:
+    """Every episode of the collection, in order, each with its resolved run config."""
+    out: list[Episode] = []
+    for track in track_list(cfg.tracks):
+        road = road_from_net(resolve_network(track))
+        for name, sc in cfg.scenarios.items():
+            controller, perception = _controller(sc)
+            for k in range(sc.runs_per_track):
+                seed = cfg.seed + len(out)
+                rng = np.random.default_rng(seed)
+                vmax = float(rng.uniform(*sc.max_speed_kmh))
+                run = config_from_dict(
+                    {
+                        "network": track,
+                        "duration_s": sc.duration_s,
+                        "seed": seed,
+                        "agents": {
+                            "count": sc.agents,
+                            "behaviours": sc.behaviours,
+                            "lead_gap_m": sc.lead_gap_m,
+                        },
+                        "host": {
+                            "max_speed_kmh": vmax,
+                            "start_s_m": _start_s(road, rng, sc.duration_s),
+                            "start_lane": sc.start_lanes[k % len(sc.start_lanes)],
+                        },
+                        "controller": controller,
+                        "perception": perception,
+                        "output": {"plot": False},
+                    }
+                )
+                out.append(Episode(f"{Path(track).stem}/{name}/{k}", track, name, run))
+    return out
+
+
+__all__ = [
+    "DEFAULT_SCENARIOS",
+    "TRAINING_TRACKS",
+    "CollectConfig",
+    "Episode",
+    "ScenarioConfig",
+    "episodes",
+    "load_collect_config",
+    "track_list",
+]
