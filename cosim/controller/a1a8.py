@@ -73,7 +73,7 @@ Agents, seeds 0-9; 40 Agents with 1.25 x Table 1 noise, seeds 0-4); they differ 
 |---|---|---|---|
 | parms_m (per 0.033 s step) | 0.03, 0.05, 0.1 | 0.05 | 1.5 m/s: a 4 m change in ~3 s |
 | return_m | 0.02, 0.03, 0.05 | 0.03 | back more slowly than out, as "slowly" asks |
-| A3's weights | constant (0.5, 1), (1, 0.5), (1, 1); bt's blend | blend | constant: 2 side contacts (CNN) |
+| A3's weights | constant (0.5, 1), (1, 0.5), (1, 1); bt's blend | blend | constant: 2 contacts |
 | blocked_headway_s | 0 (paper), 0.5, 1, 1.5 | 1.0 | 0: 1 lane change per lap, 59.8 km/h |
 | follow_headway_s | 0.3, 0.5, 0.8 | 0.5 | no state 2 in steady following |
 | kappa_baseline_m, _smoothing | (6, 0.5), (10, 0.3) | 10, 0.3 | fewer noise-driven bend brakes |
