@@ -114,16 +114,23 @@ class HostPlacement:
             )
         return found
 
+    def _past_end_of_lane(self, fx: float, fy: float, speed_mps: float) -> bool:
+        """The new front (fx, fy) lies beyond the end of the Host's lane, which goes on. Asked
+        only where that end is within reach this step: past_end_m measures along the lane's
+        last segment, and far before a bent lane's end a point can read as past it."""
+        here = self.here
+        if here is None or not here.goes_on:
+            return False
+        if self.lane_pos_m + 2.0 * speed_mps * self.step_s < here.length_m:
+            return False
+        return here.past_end_m(fx, fy) > 0.0
+
     def _across_lane_end(self, fx: float, fy: float, speed_mps: float) -> tuple[float, float]:
         """The front point to give moveToXY: (fx, fy), or, where it lies in the gap outside the
         corner between the Host's lane and the next (beyond the one's end, before the other's
         start), that point moved on into the next lane by the gap (a few cm)."""
         here = self.here
-        if here is None or not here.next_lanes:
-            return fx, fy
-        if self.lane_pos_m + 2.0 * speed_mps * self.step_s < here.length_m:
-            return fx, fy  # the end is not within reach this step
-        if here.past_end_m(fx, fy) <= 0.0:
+        if here is None or not self._past_end_of_lane(fx, fy, speed_mps):
             return fx, fy
         ahead = min(
             (self.shape(ln) for ln in here.next_lanes), key=lambda s: abs(s.before_start_m(fx, fy))
@@ -164,9 +171,7 @@ class HostPlacement:
             heading = self.lateral_m + self.lateral_step_m
             side = k + (1 if heading > 0 else -1)  # lateral + left: the higher index
             lanes = [lane_id] + ([lanes[side]] if 0 <= side < len(lanes) else [])
-        # (past_end_m measures along the last segment: only near the end is it the end's)
-        end_in_reach = self.lane_pos_m + 2.0 * speed_mps * self.step_s >= here.length_m
-        if end_in_reach and here.goes_on and here.past_end_m(fx, fy) > 0.0:
+        if self._past_end_of_lane(fx, fy, speed_mps):
             return self._align_past_end(fx, fy, speed_mps, lanes)
         located = {ln: self.shape(ln).locate(fx, fy, self.lane_pos_m) for ln in lanes}
         target = min(lanes, key=lambda ln: located[ln][0])
