@@ -5,6 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import torch
 
 from cosim.perception.targets import encode
 from cosim.perception.training.dataset import FrameDataset, channel_stats, split_indices
@@ -64,6 +65,13 @@ def test_writer_reader_round_trip(tmp_path: Path) -> None:
 
     resized = FrameDataset(root, "deepdriving14", input_size=(3, 4), indices=[2, 9])
     assert resized[1][0].shape == (3, 3, 4) and len(resized) == 2
+
+    # A batch fetched at once is the items stacked, bit for bit, in channels-last memory.
+    for dataset, items in ((ds, [7, 0, 11, 7]), (resized, [1, 0])):
+        images, targets = dataset.__getitems__(items)
+        assert images.is_contiguous(memory_format=torch.channels_last)
+        assert torch.equal(images, torch.stack([dataset[i][0] for i in items]))
+        assert torch.equal(targets, torch.stack([dataset[i][1] for i in items]))
     np.testing.assert_array_equal(resized.labels["angle"], [labels[2]["angle"], labels[9]["angle"]])
 
     mean, std = channel_stats(root)

@@ -112,6 +112,11 @@ class IterationBatches(Sampler[list[int]]):
             yield batch
 
 
+def as_batch(batch: tuple[torch.Tensor, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
+    """The DataLoader's collate for FrameDataset.__getitems__, which returns whole batches."""
+    return batch
+
+
 class FrameDataset(Dataset):
     """(image 3×h×w float32 normalised, target (14,) float32) pairs from one dataset folder or
     several read as one, in order (rounds of collection aggregated).
@@ -165,6 +170,19 @@ class FrameDataset(Dataset):
     def __getitem__(self, i: int) -> tuple[torch.Tensor, torch.Tensor]:
         image = self.normaliser.chw(self.frame(i))
         return torch.from_numpy(image), torch.from_numpy(self.targets[i])
+
+    def __getitems__(self, items: Sequence[int]) -> tuple[torch.Tensor, torch.Tensor]:
+        """A whole batch at once (the DataLoader's batched fetch; collate with `as_batch`):
+        the images N×3×h×w in channels-last memory, equal to stacking __getitem__'s.
+
+        The frames are gathered as uint8 and normalised in one torch op: the per-frame
+        numpy transpose and cast cost ~0.3 ms a frame, a third of a training step."""
+        raw = np.stack([self.normaliser.resize(self.frame(i)) for i in items])
+        scale = torch.from_numpy(self.normaliser.scale).view(1, 3, 1, 1)
+        shift = torch.from_numpy(self.normaliser.shift).view(1, 3, 1, 1)
+        # N×H×W×C permuted to N×C×H×W is the channels-last layout; float() keeps it.
+        images = torch.from_numpy(raw).permute(0, 3, 1, 2).float().mul_(scale).add_(shift)
+        return images, torch.from_numpy(self.targets[np.asarray(items)])
 
     def __getstate__(self) -> dict[str, Any]:
         # Memory maps are reopened in the worker instead of being pickled (copied) into it.

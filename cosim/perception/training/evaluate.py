@@ -23,7 +23,7 @@ from cosim.perception.checkpoint import load_checkpoint
 from cosim.perception.lateral import to_middle_from_edges_array
 from cosim.perception.predictor import fuse_for_inference
 from cosim.perception.targets import DEEPDRIVING_TO_PAPER, DIST_NAMES, decode, indicator_names
-from cosim.perception.training.dataset import FrameDataset
+from cosim.perception.training.dataset import FrameDataset, as_batch
 from cosim.sensing.affordance import DIST_CAP_M, PAPER5_NAMES
 
 # The paper's Table 1 (test-track sMAE; Angle in rad, others in m).
@@ -50,7 +50,9 @@ def run_model(
     """(N, 14) main-head outputs over a dataset, in eval mode and dataset order."""
     was_training = model.training
     model.eval()
-    loader = DataLoader(dataset, batch_size=batch_size, shuffle=False, num_workers=num_workers)
+    loader = DataLoader(
+        dataset, batch_size=batch_size, shuffle=False, num_workers=num_workers, collate_fn=as_batch
+    )
     outs = []
     with torch.inference_mode():
         for xb, _ in loader:
