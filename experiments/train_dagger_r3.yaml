@@ -1,0 +1,21 @@
+# The any-highway five-indicator CNN, DAgger round 3: round 2's model (train_dagger_r2.yaml)
+# trained on for 12k iterations in one step on rounds 0 and 3, data/classic and
+# data/classic_lanes (collect_train.yaml on the 2- and 4-lane variants of oval and esses: four
+# 4 m lanes, against the pull of the 3-lane frames toward reading an outer lane of four as one
+# of three), lr 3e-4 x 0.75 every 2k. Rounds 1 and 2 are left out so that the data, 18 GB,
+# stays within the page cache of a 23 GB machine.
+#   cosim train experiments/train_dagger_r3.yaml --out runs/hw_r3
+data: [data/hw0a, data/hw0b, data/dg3a, data/dg3b, data/classic, data/classic_lanes]
+model: compact
+model_kwargs: {widths: [32, 64, 96, 128, 128], stem: patch4}
+indicator_set: paper5
+init_from: runs/hw_r2/model.pt
+lr: 3.0e-4
+lr_gamma: 0.75
+lr_step_iters: 2000
+iters_scratch: 12000
+iters_finetune: 0
+val_fraction: 0.03
+val_every_iters: 2000
+checkpoint_every_iters: 1000
+num_threads: 1
