@@ -3,8 +3,7 @@
 # scenarios that each hold states the ground-truth driver never visits: dense traffic with
 # small steering pulses, crowded traffic with two Agents' cameras adding their views (cars
 # alongside and just ahead in a neighbour lane), and long, strong pulses that yaw the Host
-# 0.15-0.4 rad. Every frame is labelled with the truth. Trains round 2, the shipped
-# compact.pt (train_dagger_r2.yaml).
+# 0.15-0.4 rad. Every frame is labelled with the truth. Trains round 2 (train_dagger_r2.yaml).
 #   cosim collect experiments/collect_dagger_r2.yaml --out data/dg2a --part 1/2 &
 #   cosim collect experiments/collect_dagger_r2.yaml --out data/dg2b --part 2/2
 tracks: [chicanes, esses, hairpins, kidney, oval, right_angles, sweepers,

@@ -1,3 +1,4 @@
+# Of the previous lineage (models/README.md, History 10): "shipped" below means in its time.
 # Training data for the fourteen-indicator CNN, its first on-policy round (DAgger): the shipped
 # compact14.pt drives the Host through the DeepDriving baseline on the training networks, with
 # steering pulses as in the five-indicator rounds 1-3; every frame is labelled with the truth.

@@ -1,3 +1,4 @@
+# Of the previous lineage (models/README.md, History 10): "shipped" below means in its time.
 # Training data for driving any highway, round 1 (on-policy, DAgger): round 0's CNN drives the
 # Host through A1-A8 on the same training networks as collect_highways.yaml, with steering
 # pulses now and then, and every frame is labelled with the truth: the states the CNN's own

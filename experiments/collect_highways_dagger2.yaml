@@ -1,3 +1,4 @@
+# Of the previous lineage (models/README.md, History 10): "shipped" below means in its time.
 # Training data for driving any highway, round 2 (on-policy, DAgger): round 1's CNN drives the
 # Host through A1-A8 on round 1's training networks and 24 more generated ones
 # (`cosim nets random --count 24 --seed 24 --out data/nets/train2`), with steering pulses;

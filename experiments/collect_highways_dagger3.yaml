@@ -1,3 +1,4 @@
+# Of the previous lineage (models/README.md, History 10): "shipped" below means in its time.
 # Training data for driving any highway, round 3 (on-policy, DAgger): round 2's CNN (the
 # shipped compact.pt) drives the Host through A1-A8 on round 2's training networks, with
 # steering pulses; every frame is labelled with the truth. Round 3 trains on rounds 0-3

@@ -1,3 +1,4 @@
+# Of the previous lineage (models/README.md, History 10): "shipped" below means in its time.
 # Training data for driving any highway, round 4 (on-policy, DAgger): the edges candidate
 # (train_highways_edges.yaml) drives the Host through A1-A8 on the training networks with
 # longer, stronger steering pulses than rounds 1-3, so that the data holds the large yaw

@@ -1,3 +1,4 @@
+# Of the previous lineage (models/README.md, History 10): "shipped" below means in its time.
 # Training data for driving any highway, round 5 (on-policy, DAgger, traffic alongside): round
 # 2's CNN (runs/train_hw2/model.pt, compact.pt before round 5; data/hw5 was collected with that
 # file as models/compact.pt, the same bytes) drives the Host through A1-A8 on the training

@@ -1,3 +1,4 @@
+# Of the previous lineage (models/README.md, History 10): "shipped" below means in its time.
 # Training data for driving any highway, round 6 (on-policy, DAgger, traffic alongside; tried):
 # round 5's CNN (runs/train_hw5y/model.pt, the shipped compact.pt) drives the Host through
 # A1-A8 as in round 5 (collect_highways_dagger5.yaml: 45 Agents, two Agents' views per frame

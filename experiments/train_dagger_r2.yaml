@@ -1,5 +1,5 @@
-# The any-highway five-indicator CNN, DAgger round 2 = the shipped models/compact.pt: round 1's
-# model (train_dagger_r1.yaml) trained on for 16k iterations in one step on rounds 0-2 and
+# The any-highway five-indicator CNN, DAgger round 2 (round 3's init and its collector): round
+# 1's model (train_dagger_r1.yaml) trained on for 16k iterations in one step on rounds 0-2 and
 # data/classic, the first half of collect_train.yaml (the paper's scenarios on the seven
 # 3-lane, 4 m training tracks, 79,844 frames), the rate annealed further than in round 1
 # (x0.75 every 2k: 5e-4 down to 5e-5). data/classic brings the paper's own setting from 15 %

@@ -1,9 +1,9 @@
-# The any-highway five-indicator CNN, DAgger round 3: round 2's model (train_dagger_r2.yaml)
-# trained on for 12k iterations in one step on rounds 0 and 3, data/classic and
-# data/classic_lanes (collect_train.yaml on the 2- and 4-lane variants of oval and esses: two
-# and four 4 m lanes; round 2 read toMiddle on four 4 m lanes 0.70 m off in closed loop), lr
-# 3e-4 x 0.75 every 2k. Rounds 1 and 2 are left out so that the data, 18 GB,
-# stays within the page cache of a 23 GB machine.
+# The any-highway five-indicator CNN, DAgger round 3 = the shipped models/compact.pt: round 2's
+# model (train_dagger_r2.yaml) trained on for 12k iterations in one step on rounds 0 and 3,
+# data/classic and data/classic_lanes (collect_train.yaml on the 2- and 4-lane variants of
+# oval and esses: two and four 4 m lanes; round 2 read toMiddle on four 4 m lanes 0.70 m off
+# in closed loop), lr 3e-4 x 0.75 every 2k. Rounds 1 and 2 are left out so that the data,
+# 18 GB, stays within the page cache of a 23 GB machine.
 #   cosim train experiments/train_dagger_r3.yaml --out runs/hw_r3
 data: [data/hw0a, data/hw0b, data/dg3a, data/dg3b, data/classic, data/classic_lanes]
 model: compact

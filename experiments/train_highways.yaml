@@ -1,3 +1,4 @@
+# Of the previous lineage (models/README.md, History 10): "shipped" below means in its time.
 # The any-highway five-indicator CNN, round 0: the shipped architecture (compact, patch4 stem,
 # widths 16-32-48-64-64) from scratch on round 0's ground-truth-driver data
 # (collect_highways.yaml, two parts), the shipped model's recipe.

@@ -1,3 +1,4 @@
+# Of the previous lineage (models/README.md, History 10): "shipped" below means in its time.
 # The any-highway fourteen-indicator CNN for the DeepDriving baseline: the compact network on
 # DeepDriving's fourteen, from scratch on the any-highway data of both rounds (the same frames
 # as the five-indicator model's round 1), the five-indicator model's recipe.

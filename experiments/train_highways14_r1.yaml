@@ -1,3 +1,4 @@
+# Of the previous lineage (models/README.md, History 10): "shipped" below means in its time.
 # The fourteen-indicator CNN, round 1 (DAgger): the shipped compact14.pt
 # (train_highways14.yaml) trained on for 14k iterations in one step on round 0, the
 # five-indicator rounds 2-3 (their frames carry all fourteen labels) and its own round

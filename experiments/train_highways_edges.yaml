@@ -1,3 +1,4 @@
+# Of the previous lineage (models/README.md, History 10): "shipped" below means in its time.
 # A five-indicator candidate (not shipped: models/README.md, History 6): round 2's model
 # (train_highways_r2.yaml) trained on for 20k + 3k iterations on rounds 0, 2 and 3 with the
 # paper5_edges set, which adds the distances to the

@@ -1,3 +1,4 @@
+# Of the previous lineage (models/README.md, History 10): "shipped" below means in its time.
 # The any-highway five-indicator CNN, round 1 (DAgger): round 0's model trained on for 20k +
 # 3k iterations on rounds 0 and 1 together (collect_highways.yaml and
 # collect_highways_dagger.yaml), the learning rate where round 0's schedule ended.

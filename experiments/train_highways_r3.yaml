@@ -1,3 +1,4 @@
+# Of the previous lineage (models/README.md, History 10): "shipped" below means in its time.
 # The any-highway five-indicator CNN, round 3 (DAgger): round 2's model trained on for 20k +
 # 3k iterations on rounds 0-3 together (collect_highways*.yaml), the learning rate where
 # round 0's schedule ended.

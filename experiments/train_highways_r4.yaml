@@ -1,3 +1,4 @@
+# Of the previous lineage (models/README.md, History 10): "shipped" below means in its time.
 # A five-indicator candidate, round 4 (DAgger; not shipped: models/README.md, History 7): the
 # edges candidate (train_highways_edges.yaml) trained on for 14k + 2k iterations on rounds 0,
 # 2, 3 and 4 (round 4: collect_highways_dagger4.yaml, the large-yaw round it drove itself).

@@ -1,3 +1,4 @@
+# Of the previous lineage (models/README.md, History 10): "shipped" below means in its time.
 # Step 2 of round 4 again (train_highways_r4.yaml): the last layers zeroed and trained for 2k
 # iterations at lr 5e-4 on round 4's trunk.
 #   cosim train experiments/train_highways_r4_heads.yaml --out runs/train_hw4h

@@ -1,3 +1,4 @@
+# Of the previous lineage (models/README.md, History 10): "shipped" below means in its time.
 # A five-indicator candidate, round 5 (DAgger, traffic alongside): the shipped compact.pt
 # (round 2, train_highways_r2.yaml) trained on for 14k iterations in one step on rounds 0, 2, 3
 # and 5 (round 5: dense traffic with Agents' views, collect_highways_dagger5.yaml).

@@ -1,3 +1,4 @@
+# Of the previous lineage (models/README.md, History 10): "shipped" below means in its time.
 # A five-indicator candidate, round 6 (DAgger, traffic alongside; tried, not shipped:
 # models/README.md, History 9): round 5's model (the shipped compact.pt,
 # train_highways_r5y.yaml) trained on for 10k iterations in one step on rounds 0, 2, 3, 4, 5
