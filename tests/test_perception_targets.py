@@ -202,3 +202,29 @@ def test_smae_by_traffic_splits_the_frames_with_a_car_ahead_in_a_neighbour_lane(
         {"by_traffic": groups, **{n: 0.0 for n in ("angle", "to_middle", "d1", "d2", "d3")}}, "m"
     )
     assert "| with such a car | 2 | 0.000 | 1.000 |" in table
+
+
+def test_smae_by_track_gives_each_network_its_row_in_frame_order() -> None:
+    from cosim.perception.training.evaluate import smae_by_track, smae_markdown
+
+    tracks = np.array(["test_4lane", "test_4lane", "eval/a", "test_4lane", "eval/a"])
+    labels = {
+        "angle": np.zeros(5),
+        "to_middle": np.zeros(5),
+        "d1": np.full(5, 75.0),
+        "d2": np.full(5, 75.0),
+        "d3": np.full(5, 75.0),
+        "track": tracks,
+    }
+    outputs = T.encode({**labels, "to_middle": np.where(tracks == "eval/a", 0.5, 0.0)}, "paper5")
+    groups = smae_by_track(outputs, labels, "paper5")
+    assert list(groups) == ["test_4lane", "eval/a"]
+    assert groups["test_4lane"]["frames"] == 3
+    assert groups["eval/a"]["to_middle"] == pytest.approx(0.5, abs=1e-4)
+    assert groups["test_4lane"]["to_middle"] == pytest.approx(0.0, abs=1e-4)
+    five = {n: 0.0 for n in ("angle", "to_middle", "d1", "d2", "d3")}
+    table = smae_markdown({"by_track": groups, **five}, "m")
+    assert "| `eval/a` | 2 | 0.000 | 0.500 |" in table
+    # One network: no per-network table (the whole-dataset row says it all).
+    single = smae_by_track(outputs[:2], {k: v[:2] for k, v in labels.items()}, "paper5")
+    assert "By network" not in smae_markdown({"by_track": single, **five}, "m")

@@ -93,19 +93,42 @@ def neighbour_car(labels: Mapping[str, np.ndarray]) -> np.ndarray:
     return ((d1 > NO_LANE_M) & (d1 < NEIGHBOUR_CAR_M)) | ((d3 > NO_LANE_M) & (d3 < NEIGHBOUR_CAR_M))
 
 
-def smae_by_traffic(
-    outputs: np.ndarray, labels: Mapping[str, np.ndarray], indicator_set: str
+def _smae_of_groups(
+    outputs: np.ndarray,
+    labels: Mapping[str, np.ndarray],
+    indicator_set: str,
+    masks: Mapping[str, np.ndarray],
 ) -> dict[str, dict[str, Any]]:
-    """sMAE of the paper's five (None where the set has none) in the frames with a car ahead
-    in a neighbour lane (TRAFFIC_GROUPS[0]) and in the others, each with its frame count."""
-    beside = neighbour_car(labels)
+    """sMAE of the paper's five (None where the set has none) in each masked group of frames,
+    each with its frame count."""
     groups: dict[str, dict[str, Any]] = {}
-    for name, mask in zip(TRAFFIC_GROUPS, (beside, ~beside), strict=True):
+    for name, mask in masks.items():
         count = int(mask.sum())
         part = {k: np.asarray(v)[mask] for k, v in labels.items()}
         errors = smae(outputs[mask], part, indicator_set) if count else {}
         groups[name] = {"frames": count} | {n: errors.get(n) for n in PAPER5_NAMES}
     return groups
+
+
+def smae_by_traffic(
+    outputs: np.ndarray, labels: Mapping[str, np.ndarray], indicator_set: str
+) -> dict[str, dict[str, Any]]:
+    """sMAE in the frames with a car ahead in a neighbour lane (TRAFFIC_GROUPS[0]) and in the
+    others."""
+    beside = neighbour_car(labels)
+    masks = dict(zip(TRAFFIC_GROUPS, (beside, ~beside), strict=True))
+    return _smae_of_groups(outputs, labels, indicator_set, masks)
+
+
+def smae_by_track(
+    outputs: np.ndarray, labels: Mapping[str, np.ndarray], indicator_set: str
+) -> dict[str, dict[str, Any]]:
+    """sMAE on each network (track) of the dataset, in the order the frames hold them: one
+    evaluation gives the per-network table of a multi-network dataset."""
+    tracks = np.asarray(labels["track"])
+    names = list(dict.fromkeys(tracks.tolist()))
+    masks = {name: tracks == name for name in names}
+    return _smae_of_groups(outputs, labels, indicator_set, masks)
 
 
 def smae_markdown(
@@ -147,6 +170,18 @@ def smae_markdown(
             g = traffic[name]
             cells = " | ".join(fmt(g[n]) for n in PAPER5_NAMES)
             lines.append(f"| {title} | {g['frames']} | {cells} |")
+    tracks = result.get("by_track") or {}
+    if len(tracks) > 1:
+        lines += [
+            "",
+            "By network:",
+            "",
+            "| network | frames | " + " | ".join(ROW_TITLES.values()) + " |",
+            "|---|---|" + "---|" * 5,
+        ]
+        for name, g in tracks.items():
+            cells = " | ".join(fmt(g[n]) for n in PAPER5_NAMES)
+            lines.append(f"| `{name}` | {g['frames']} | {cells} |")
     fps = result.get("frames_per_s")
     if fps:
         lines += [
@@ -210,6 +245,7 @@ def evaluate(
     elapsed_s = time.perf_counter() - t0
     result: dict[str, Any] = smae(outputs, dataset.labels, meta["indicator_set"])
     result["by_traffic"] = smae_by_traffic(outputs, dataset.labels, meta["indicator_set"])
+    result["by_track"] = smae_by_track(outputs, dataset.labels, meta["indicator_set"])
     result |= {
         "frames": len(dataset),
         "frames_per_s": len(dataset) / elapsed_s if elapsed_s > 0 else None,
