@@ -9,9 +9,11 @@
 # The tracks default to the seven 3-lane training tracks. Adding oval_2lane, oval_4lane,
 # esses_2lane and esses_4lane (models/README.md, "tried") took a CNN further on 2- and 4-lane
 # roads but cost A1-A8 contacts on the 3-lane test track.
-# The any-highway rounds use it too: its first half is data/classic (train_dagger_r2.yaml), and
-# on the four variants it is data/classic_lanes (train_dagger_r3.yaml):
+# The any-highway rounds use it too: its first half is data/classic (rounds 2 and 3), its
+# second half data/classic2 (round 3), and on the four variants it is data/classic_lanes
+# (round 3; train_dagger_r2.yaml, train_dagger_r3.yaml):
 #   cosim collect experiments/collect_train.yaml --out data/classic --part 1/2
+#   cosim collect experiments/collect_train.yaml --out data/classic2 --part 2/2
 #   cosim collect experiments/collect_train.yaml --out data/classic_lanes \
 #       --set 'tracks=[oval_2lane, oval_4lane, esses_2lane, esses_4lane]'
 scenarios:

@@ -1,4 +1,4 @@
-# The shipped models/compact14.pt, stage 2 of 2: runs/train_compact14 (stage 1:
+# Of History 0 (models/README.md): the compact14.pt shipped then, stage 2 of 2: runs/train_compact14 (stage 1:
 # train_compact14.yaml) trained on for 5k + 1.5k iterations on data/train_v2 = data/train plus
 # the follow_side scenario of experiments/collect_train.yaml (close following in the outer
 # lanes), collected by resuming a hard-linked copy of data/train:

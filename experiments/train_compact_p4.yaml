@@ -1,4 +1,4 @@
-# The shipped models/compact.pt: the compact network with a 4×4 stride-4 patch stem (0.23 ms
+# Of History 0 (models/README.md): the compact.pt shipped then, the compact network with a 4×4 stride-4 patch stem (0.23 ms
 # a frame on one core against 0.68 ms for the first shipped model's conv5 stem), trained from
 # scratch in one run (36k + 4k iterations, ~25 min on one core) on data/train_v2: the paper's
 # three scenarios + follow_side on the seven 3-lane training tracks (collect_train.yaml).

@@ -114,7 +114,7 @@ def test_a2_returns_home_when_free_and_aborts_into_a_filled_lane() -> None:
 
 
 # ---------------------------------------------------------------------- A3
-def test_a3_blends_toward_the_agents_yaw_only_in_agent_state_3() -> None:
+def test_a3_blends_toward_the_agents_yaw_alongside_and_close_ahead_beside_the_path() -> None:
     lock = CAR.steer_lock_rad
     path = host_path(0.0, 0.0, W, A8)
     half_widths = 0.5 * (W + 1.8)  # the Host's and the Agent's (opp: 1.8 m wide)
@@ -135,10 +135,23 @@ def test_a3_blends_toward_the_agents_yaw_only_in_agent_state_3() -> None:
     assert out == pytest.approx(0.5 * -0.3 + 0.5 * parallel)
     # ... and A1's own steer stands where it already turns away harder.
     assert a1a8.filters(0.9, close, 0.0, W, lock, P) == 0.9
-    # The same Agent 10 m ahead is state 1: the filter leaves A1's steer alone.
-    ahead = assess((opp(10.0, -(half_widths + P.full_gap_m), yaw=0.1),), 15.0, L, W, path, A8)
-    assert ahead.state == 1
+    # The same Agent 8 m ahead is state 1, but within filter_ahead_m and beside the Host's
+    # path: A3 acts on it as on one alongside (our addition).
+    near_ahead = assess((opp(8.0, -(half_widths + P.full_gap_m), yaw=0.1),), 15.0, L, W, path, A8)
+    assert near_ahead.state == 1 and near_ahead.side is not None
+    assert a1a8.filters(-0.3, near_ahead, 0.0, W, lock, P) == pytest.approx(parallel)
+    # Beyond filter_ahead_m the filter leaves A1's steer alone ...
+    far = A8.filter_ahead_m + 2.0
+    ahead = assess((opp(far, -(half_widths + P.full_gap_m), yaw=0.1),), 15.0, L, W, path, A8)
+    assert ahead.state == 1 and ahead.side is None
     assert a1a8.filters(0.2, ahead, 0.0, W, lock, P) == 0.2
+    # ... and so it does for a car close ahead in the Host's own path (A2 and A6's: the front).
+    in_path = assess((opp(8.0, 0.0, yaw=0.1),), 15.0, L, W, path, A8)
+    assert in_path.front is not None and in_path.side is None
+    # With filter_ahead_m at side_ds_m, the paper's A3: state 3 only.
+    paper = dataclasses.replace(A8, filter_ahead_m=A8.side_ds_m)
+    only3 = assess((opp(8.0, -(half_widths + P.full_gap_m), yaw=0.1),), 15.0, L, W, path, paper)
+    assert only3.side is None
     # Alongside but beyond near_gap_m, or diverging: no change either.
     beyond = alongside(P.near_gap_m + 0.1)
     assert beyond.state == 3 and beyond.side is not None

@@ -53,6 +53,9 @@ Readings of the paper, and what SUMO made us add (each addition names its parame
   where A1 already turns away harder its steer stands. Constant weights (1, 0.5) let a CNN
   that misreads toMiddle beside a car (the car hides the markings on its side) steer the Host
   into it: 2 Host contacts in the network sweep, none with the blend (docs/controller.md).
+  Addition (a8.filter_ahead_m, 10 m): an Agent up to 10 m ahead beside the Host's path counts
+  as one alongside. Such a car hides that side's markings too, and the CNN's misread Angle
+  and toMiddle drifted the Host into it (2 Host contacts in the density sweep, none with it).
 - A4 ACCEL / ALLOWEDSPEED. The road tangent is estimated as Angle + Host yaw on each new
   perception frame; curvature = its change over >= kappa_baseline_m travelled, exponentially
   smoothed (kappa_smoothing) so that Angle noise does not brake the Host in bends; the bend
@@ -74,6 +77,7 @@ Agents, seeds 0-9; 40 Agents with 1.25 x Table 1 noise, seeds 0-4); they differ 
 | parms_m (per 0.033 s step) | 0.03, 0.05, 0.1 | 0.05 | 1.5 m/s: a 4 m change in ~3 s |
 | return_m | 0.02, 0.03, 0.05 | 0.03 | back more slowly than out, as "slowly" asks |
 | A3's weights | constant (0.5, 1), (1, 0.5), (1, 1); bt's blend | blend | constant: 2 contacts |
+| a8.filter_ahead_m | 4.5 (paper: alongside only), 10 | 10 | 4.5: 2 contacts beside a car ahead |
 | blocked_headway_s | 0 (paper), 0.5, 1, 1.5 | 1.0 | 0: 1 lane change per lap, 59.8 km/h |
 | follow_headway_s | 0.3, 0.5, 0.8 | 0.5 | no state 2 in steady following |
 | kappa_baseline_m, _smoothing | (6, 0.5), (10, 0.3) | 10, 0.3 | fewer noise-driven bend brakes |

@@ -31,6 +31,10 @@ from cosim.sensing.opponents import OPPONENTS_RANGE_M, Opponent
 class AgentParams:
     range_m: float = OPPONENTS_RANGE_M  # m, the paper's sensor range for Agent states
     side_ds_m: float = 4.5  # m, |D_exact| below which an Agent is alongside (state 3)
+    # The paper's A3 acts in state 3 only (side_ds_m). A car close ahead in a neighbour lane
+    # hides that side's markings, and the CNN's misread then steered the Host into it
+    # (docs/controller.md, "Beside traffic"); side_ds_m here is the paper's A3.
+    filter_ahead_m: float = 10.0  # m, D_exact up to which an Agent beside the path counts for A3
     brake_decel_mps2: float = 6.0  # m/s^2 the Host surely reaches at brake 1 with ABS (~8 max)
     reaction_s: float = 0.2  # s, one perception period plus pedal and brake build-up
     brake_margin_m: float = 1.5  # m, bumper gap still left when the speeds have matched
@@ -44,7 +48,7 @@ class AgentAssessment:
 
     state: int  # 2 if any Agent is in state 2, else 3, else 1, else 0
     front: Opponent | None  # nearest Agent ahead in the Host's path (state 1 or 2)
-    side: Opponent | None  # the laterally nearest Agent alongside (state 3)
+    side: Opponent | None  # the laterally nearest Agent alongside (state 3) or A3's ahead
 
 
 def needed_brake_distance(
@@ -107,7 +111,7 @@ def assess(
         k = agent_state(o, v_host_mps, l_host_m, path, p)
         if k in (1, 2) and overlaps(o, *path) and (front is None or o.ds_m < front.ds_m):
             front = o
-        elif k == 3:
+        elif k == 3 or (k == 1 and o.ds_m <= p.filter_ahead_m and not overlaps(o, *path)):
             gap = abs(o.dd_m) - 0.5 * (w_host_m + o.width_m)
             if gap < side_gap:
                 side, side_gap = o, gap
