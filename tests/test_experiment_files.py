@@ -1,0 +1,35 @@
+"""Every collection and training file in experiments/ loads with the loader its command uses,
+so a renamed key or a wrong type in a shipped config fails here, not at the user's."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from cosim.cli import _train_config
+from cosim.collect_plan import load_collect_config
+
+EXPERIMENTS = Path(__file__).resolve().parent.parent / "experiments"
+FILES = sorted(EXPERIMENTS.glob("*.yaml"))
+COLLECT = [p for p in FILES if "scenarios" in yaml.safe_load(p.read_text())]
+TRAIN = [p for p in FILES if "data" in yaml.safe_load(p.read_text())]
+
+
+def test_the_experiments_hold_both_kinds() -> None:
+    assert len(COLLECT) >= 10 and len(TRAIN) >= 10
+    assert not set(COLLECT) & set(TRAIN)
+
+
+@pytest.mark.parametrize("path", COLLECT, ids=lambda p: p.name)
+def test_a_collection_file_loads(path: Path) -> None:
+    cfg = load_collect_config(str(path), [])
+    assert cfg.scenarios and cfg.tracks
+
+
+@pytest.mark.parametrize("path", TRAIN, ids=lambda p: p.name)
+def test_a_training_file_loads(path: Path) -> None:
+    cfg, data = _train_config(str(path), [])
+    assert data and all(d.startswith("data/") for d in data)
+    assert cfg.model
