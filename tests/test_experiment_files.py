@@ -12,9 +12,9 @@ from cosim.cli import _train_config
 from cosim.collect_plan import load_collect_config
 
 EXPERIMENTS = Path(__file__).resolve().parent.parent / "experiments"
-FILES = sorted(EXPERIMENTS.glob("*.yaml"))
-COLLECT = [p for p in FILES if "scenarios" in yaml.safe_load(p.read_text())]
-TRAIN = [p for p in FILES if "data" in yaml.safe_load(p.read_text())]
+FILES = {p: yaml.safe_load(p.read_text()) for p in sorted(EXPERIMENTS.glob("*.yaml"))}
+COLLECT = [p for p, keys in FILES.items() if "scenarios" in keys]
+TRAIN = [p for p, keys in FILES.items() if "data" in keys]
 
 
 def test_the_experiments_hold_both_kinds() -> None:

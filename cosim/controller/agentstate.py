@@ -109,9 +109,10 @@ def assess(
     side_gap = math.inf
     for o in readings:
         k = agent_state(o, v_host_mps, l_host_m, path, p)
-        if k in (1, 2) and overlaps(o, *path) and (front is None or o.ds_m < front.ds_m):
+        in_path = k in (1, 2) and overlaps(o, *path)
+        if in_path and (front is None or o.ds_m < front.ds_m):
             front = o
-        elif k == 3 or (k == 1 and o.ds_m <= p.filter_ahead_m and not overlaps(o, *path)):
+        elif k == 3 or (k == 1 and not in_path and o.ds_m <= p.filter_ahead_m):
             gap = abs(o.dd_m) - 0.5 * (w_host_m + o.width_m)
             if gap < side_gap:
                 side, side_gap = o, gap

@@ -157,31 +157,26 @@ def smae_markdown(
         extra.append("to_middle_direct")
     for name in extra:
         lines.append(f"| {name} | {fmt(result[name])} | {dashes} |")
-    traffic = result.get("by_traffic")
-    if traffic:
-        lines += [
-            "",
-            f"By traffic (a car within {NEIGHBOUR_CAR_M:g} m ahead in a neighbour lane):",
-            "",
-            "| traffic | frames | " + " | ".join(ROW_TITLES.values()) + " |",
-            "|---|---|" + "---|" * 5,
-        ]
-        for name, title in zip(TRAFFIC_GROUPS, ("with such a car", "without"), strict=True):
-            g = traffic[name]
+
+    def group_table(heading: str, column: str, rows: list[tuple[str, Mapping[str, Any]]]):
+        """The five errors of each group of frames, one row each, with its frame count."""
+        header = f"| {column} | frames | " + " | ".join(ROW_TITLES.values()) + " |"
+        lines.extend(["", heading, "", header, "|---|---|" + "---|" * 5])
+        for title, g in rows:
             cells = " | ".join(fmt(g[n]) for n in PAPER5_NAMES)
             lines.append(f"| {title} | {g['frames']} | {cells} |")
+
+    traffic = result.get("by_traffic")
+    if traffic:
+        titles = ("with such a car", "without")
+        group_table(
+            f"By traffic (a car within {NEIGHBOUR_CAR_M:g} m ahead in a neighbour lane):",
+            "traffic",
+            [(t, traffic[n]) for n, t in zip(TRAFFIC_GROUPS, titles, strict=True)],
+        )
     tracks = result.get("by_track") or {}
     if len(tracks) > 1:
-        lines += [
-            "",
-            "By network:",
-            "",
-            "| network | frames | " + " | ".join(ROW_TITLES.values()) + " |",
-            "|---|---|" + "---|" * 5,
-        ]
-        for name, g in tracks.items():
-            cells = " | ".join(fmt(g[n]) for n in PAPER5_NAMES)
-            lines.append(f"| `{name}` | {g['frames']} | {cells} |")
+        group_table("By network:", "network", [(f"`{n}`", g) for n, g in tracks.items()])
     fps = result.get("frames_per_s")
     if fps:
         lines += [
